@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(ugmcalib LANGUAGES CXX)
+
+# A scientific tool is run far more often than it is debugged: Release unless asked otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Every dependency is a Debian 12 package installed by scripts/setup.sh.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+# git describe is taken at build time (not configure time), so --version names the commit built.
+add_custom_target(ugmcalib_version_stamp ALL
+  COMMAND ${CMAKE_COMMAND}
+          -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/build_version.cpp
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_build_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/build_version.cpp
+  COMMENT "Stamping git describe into the build")
+
+enable_testing()
+
+add_subdirectory(core)
+add_subdirectory(calib)
+add_subdirectory(apps)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand of `ugmcalib` registers itself on the top-level CLI11 app.
+
+namespace CLI {
+class App;
+}
+
+namespace ugm::apps {
+
+void add_gradation_command(CLI::App& app);
+void add_laws_command(CLI::App& app);
+
+}  // namespace ugm::apps

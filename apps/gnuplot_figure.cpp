@@ -1,0 +1,43 @@
+#include "apps/gnuplot_figure.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "core/atomic_file.hpp"
+
+namespace ugm::apps {
+
+namespace {
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+}  // namespace
+
+std::filesystem::path draw(const GnuplotFigure& figure, const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  const std::string csv_name = figure.name + ".csv";
+  const std::string png_name = figure.name + ".png";
+  const std::string script_name = figure.name + ".gp";
+  write_file_atomically(directory / csv_name, figure.csv);
+  const std::string script =
+      "# Draws " + png_name + " from " + csv_name + "; edit and run `gnuplot " + script_name + "`.\n"
+      "set terminal pngcairo size 1000,700 enhanced font 'Sans,11'\n"
+      "set output '" + png_name + "'\n"
+      "set datafile separator ','\n"
+      "set key autotitle columnhead\n"
+      "set grid\n" +
+      figure.script_body;
+  write_file_atomically(directory / script_name, script);
+  const std::string command = "cd " + shell_quote(directory.string()) + " && gnuplot " +
+                              shell_quote(script_name) + " 2>&1";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    throw std::runtime_error("gnuplot not found (install gnuplot-nox); wrote " +
+                             (directory / script_name).string() + ", run it with gnuplot to draw " + png_name);
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error("gnuplot failed on " + (directory / script_name).string());
+  return directory / png_name;
+}
+
+}  // namespace ugm::apps

@@ -1,0 +1,2 @@
+add_executable(bench_contact_laws bench_contact_laws.cpp)
+target_link_libraries(bench_contact_laws PRIVATE ugm_core)

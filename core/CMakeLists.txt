@@ -1,0 +1,21 @@
+# The DEM engine: physics and simulation only, no calibration code (DEVELOPERS.md layout).
+add_library(ugm_core
+  contact_pair.cpp
+  normal_law.cpp
+  tangential_law.cpp
+  stiffness_bound.cpp
+  weibull_failure.cpp
+  parameter_set.cpp
+  sieve_analysis.cpp
+  fragment_model.cpp
+  weakening.cpp
+  model_registry.cpp
+  volume_gradation.cpp
+  number_distribution.cpp
+  seeded_random.cpp
+  atomic_file.cpp
+  ${CMAKE_BINARY_DIR}/generated/build_version.cpp)
+add_dependencies(ugm_core ugmcalib_version_stamp)
+set_source_files_properties(${CMAKE_BINARY_DIR}/generated/build_version.cpp PROPERTIES GENERATED TRUE)
+target_include_directories(ugm_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ugm_core PUBLIC Eigen3::Eigen GSL::gsl)

@@ -1,0 +1,30 @@
+#include "core/atomic_file.hpp"
+
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace ugm {
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + temporary.string() + "'");
+    out << content;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw std::runtime_error("writing '" + path.string() + "' failed (disk full?)");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::filesystem::remove(temporary, error);
+    throw std::runtime_error("cannot move '" + temporary.string() + "' to '" + path.string() + "'");
+  }
+}
+
+}  // namespace ugm

@@ -1,0 +1,70 @@
+#include "core/normal_law.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ugm {
+
+namespace {
+double pow_three_halves(double x) { return x * std::sqrt(x); }
+double pow_two_thirds(double x) {
+  const double c = std::cbrt(x);
+  return c * c;
+}
+}  // namespace
+
+NormalLaw::NormalLaw(double effective_radius_m, double effective_modulus_Pa,
+                     const NormalLawConstants& constants)
+    : effective_radius_m_(effective_radius_m) {
+  if (!(effective_radius_m > 0.0))
+    throw std::invalid_argument("NormalLaw: effective radius must be positive");
+  if (!(effective_modulus_Pa > 0.0))
+    throw std::invalid_argument("NormalLaw: effective modulus must be positive");
+  const double radius_scale = effective_radius_m / constants.reference_radius_m;
+  kp_ = 4.0 / 3.0 * effective_modulus_Pa * std::sqrt(effective_radius_m);  // eq. 8
+  asperity_overlap_m_ = constants.asperity_overlap_m;                       // eq. 4
+  asperity_force_N_ = constants.asperity_force_N * radius_scale;            // eq. 5
+  asperity_slope_N_per_m_ = asperity_force_N_ / asperity_overlap_m_;
+  hertz_offset_m_ = asperity_overlap_m_ - pow_two_thirds(asperity_force_N_ / kp_);  // eq. 7
+  plastic_overlap_m_ = constants.plastic_onset_overlap_m * radius_scale + asperity_overlap_m_;
+  const double hertz_depth_at_plastic = plastic_overlap_m_ - hertz_offset_m_;
+  plastic_onset_force_N_ = kp_ * pow_three_halves(hertz_depth_at_plastic);
+  // eq. 10: the plastic line is tangent to the Hertz curve at hL (slope continuity).
+  plastic_slope_N_per_m_ = 1.5 * kp_ * std::sqrt(hertz_depth_at_plastic);
+}
+
+double NormalLaw::loading_force(double overlap_m) const {
+  if (overlap_m <= 0.0) return 0.0;
+  if (overlap_m <= asperity_overlap_m_) return asperity_slope_N_per_m_ * overlap_m;  // eq. 4
+  if (overlap_m <= plastic_overlap_m_)
+    return kp_ * pow_three_halves(overlap_m - hertz_offset_m_);  // eq. 6
+  return plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
+}
+
+double NormalLaw::loading_stiffness(double overlap_m) const {
+  if (overlap_m <= 0.0) return 0.0;
+  if (overlap_m < asperity_overlap_m_) return asperity_slope_N_per_m_;
+  if (overlap_m <= plastic_overlap_m_) return 1.5 * kp_ * std::sqrt(overlap_m - hertz_offset_m_);
+  return plastic_slope_N_per_m_;
+}
+
+double NormalLaw::permanent_overlap(double max_overlap_m) const {
+  return max_overlap_m - pow_two_thirds(loading_force(max_overlap_m) / kp_);
+}
+
+NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory history) const {
+  if (overlap_m <= 0.0) return {0.0, 0.0, NormalHistory{}, true};
+  if (overlap_m >= history.max_overlap_m) {
+    return {loading_force(overlap_m), loading_stiffness(overlap_m), NormalHistory{overlap_m}, true};
+  }
+  const double permanent = permanent_overlap(history.max_overlap_m);
+  if (permanent <= 0.0) {
+    // Only inside the asperity regime: the contact is reversible and follows the loading line.
+    return {loading_force(overlap_m), loading_stiffness(overlap_m), history, true};
+  }
+  if (overlap_m <= permanent) return {0.0, 0.0, history, false};
+  const double depth = overlap_m - permanent;
+  return {kp_ * pow_three_halves(depth), 1.5 * kp_ * std::sqrt(depth), history, false};
+}
+
+}  // namespace ugm
