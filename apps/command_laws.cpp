@@ -57,6 +57,12 @@ std::string normal_law_csv(const NormalLaw& law) {
   return csv.str();
 }
 
+std::string format_mm(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", units::m_to_mm(metres));
+  return text;
+}
+
 void run(const LawsOptions& o) {
   const ElasticSolid particle{units::GPa_to_Pa(o.E_GPa), o.nu};
   const double radius = units::mm_to_m(o.diameter_mm) / 2.0;
@@ -92,7 +98,7 @@ void run(const LawsOptions& o) {
   if (!o.out.empty()) {
     const GnuplotFigure figure{
         "normal_law", normal_law_csv(law),
-        "set title 'Normal contact law (MODEL.md §3), R0 = " + std::to_string(units::m_to_mm(r0)) + " mm'\n"
+        "set title 'Normal contact law (MODEL.md §3), R0 = " + format_mm(r0) + " mm'\n"
         "set xlabel 'overlap h (mm)'\nset ylabel 'normal force F_N (N)'\nset key left top\n"
         "plot for [c=2:5] 'normal_law.csv' using 1:c with lines lw 2\n"};
     std::cerr << "wrote " << draw(figure, o.out).string() << "\n";

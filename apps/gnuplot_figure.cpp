@@ -26,7 +26,7 @@ std::filesystem::path draw(const GnuplotFigure& figure, const std::filesystem::p
       "set terminal pngcairo size 1000,700 enhanced font 'Sans,11'\n"
       "set output '" + png_name + "'\n"
       "set datafile separator ','\n"
-      "set key autotitle columnhead\n"
+      "set key autotitle columnhead noenhanced\n"
       "set grid\n" +
       figure.script_body;
   write_file_atomically(directory / script_name, script);
