@@ -14,8 +14,15 @@ add_library(ugm_core
   number_distribution.cpp
   seeded_random.cpp
   atomic_file.cpp
+  particles.cpp
+  mould.cpp
+  cell_grid.cpp
+  dem_system.cpp
+  time_step.cpp
   ${CMAKE_BINARY_DIR}/generated/build_version.cpp)
 add_dependencies(ugm_core ugmcalib_version_stamp)
 set_source_files_properties(${CMAKE_BINARY_DIR}/generated/build_version.cpp PROPERTIES GENERATED TRUE)
 target_include_directories(ugm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ugm_core PUBLIC Eigen3::Eigen GSL::gsl)
+find_package(OpenMP REQUIRED)
+target_link_libraries(ugm_core PUBLIC OpenMP::OpenMP_CXX)

@@ -1,5 +1,6 @@
 #include "core/normal_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,6 +66,16 @@ NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory history) cons
   if (overlap_m <= permanent) return {0.0, 0.0, history, false};
   const double depth = overlap_m - permanent;
   return {kp_ * pow_three_halves(depth), 1.5 * kp_ * std::sqrt(depth), history, false};
+}
+
+double NormalLaw::elastic_energy_J(double overlap_m, NormalHistory history) const {
+  if (overlap_m <= 0.0) return 0.0;
+  const double reached = std::max(overlap_m, history.max_overlap_m);
+  const double permanent = permanent_overlap(reached);
+  if (permanent <= 0.0) return 0.5 * asperity_slope_N_per_m_ * overlap_m * overlap_m;
+  if (overlap_m <= permanent) return 0.0;
+  const double depth = overlap_m - permanent;
+  return 0.4 * kp_ * depth * depth * std::sqrt(depth);
 }
 
 }  // namespace ugm

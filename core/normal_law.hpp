@@ -54,6 +54,10 @@ class NormalLaw {
   // opened: the engine deletes it with its history (MODEL.md §3).
   NormalResponse evaluate(double overlap_m, NormalHistory history) const;
 
+  // Elastic energy the contact would give back if unloaded from h along its branch: (2/5) kp
+  // (h - h_p)^2.5 on a Hertzian branch, (1/2)(Fs/hs) h^2 on the reversible asperity line.
+  double elastic_energy_J(double overlap_m, NormalHistory history) const;
+
  private:
   double effective_radius_m_;
   double kp_;

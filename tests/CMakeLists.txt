@@ -8,7 +8,8 @@ add_executable(ugm_unit_tests
   test_weibull_failure.cpp
   test_gradation.cpp
   test_breakage.cpp
-  test_model_registry.cpp)
+  test_model_registry.cpp
+  test_dem_physics.cpp)
 target_link_libraries(ugm_unit_tests PRIVATE ugm_core Catch2::Catch2)
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
 catch_discover_tests(ugm_unit_tests)

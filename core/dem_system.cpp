@@ -1,0 +1,377 @@
+#include "core/dem_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/contact_pair.hpp"
+
+namespace ugm {
+
+namespace {
+
+NormalLawConstants scaled(const NormalLawConstants& c, double scale) {
+  NormalLawConstants s = c;
+  s.asperity_force_N *= scale;
+  return s;
+}
+
+double sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+}  // namespace
+
+DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
+    : particles_(std::move(particles)),
+      material_(material),
+      mould_(mould),
+      skin_m_(skin_m),
+      tangential_(material.poisson_ratio, material.friction),
+      wall_tangential_(material.poisson_ratio, material.wall_friction) {
+  if (!(skin_m > 0.0)) throw std::invalid_argument("DemSystem: Verlet skin must be positive");
+  const std::size_t n = particles_.size();
+  for (auto& wall : walls_) wall.assign(n, WallContact{});
+  wall_radius_factor_.assign(n, 0.0);
+  for (std::uint32_t i = 0; i < n; ++i) wall_laws_.push_back(wall_law(i));
+  rebuild_neighbours();
+}
+
+NormalLaw DemSystem::pair_law(std::uint32_t i, std::uint32_t j) const {
+  const double e_eff = effective_modulus({particles_.youngs_modulus[i], material_.poisson_ratio},
+                                         {particles_.youngs_modulus[j], material_.poisson_ratio});
+  return NormalLaw(effective_radius(particles_.radius[i], particles_.radius[j]), law_scale_ * e_eff,
+                   scaled(material_.normal_constants, law_scale_));
+}
+
+NormalLaw DemSystem::wall_law(std::uint32_t i) const {
+  const double e_eff = effective_modulus_against_wall({particles_.youngs_modulus[i], material_.poisson_ratio});
+  return NormalLaw(effective_radius_against_wall(particles_.radius[i]), law_scale_ * e_eff,
+                   scaled(material_.normal_constants, law_scale_));
+}
+
+void DemSystem::enable_failure(const WeibullFailure& failure, const Weakening& weakening,
+                               const std::vector<double>& quantiles) {
+  if (quantiles.size() != particles_.size())
+    throw std::invalid_argument("enable_failure: " + std::to_string(quantiles.size()) + " quantiles for " +
+                                std::to_string(particles_.size()) + " particles");
+  failure_ = &failure;
+  weakening_ = &weakening;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    particles_.strength_factor[i] = failure.strength_factor(quantiles[i]);
+    particles_.may_fracture[i] = 1;
+    wall_radius_factor_[i] = failure.radius_factor(effective_radius_against_wall(particles_.radius[i]));
+  }
+  for (auto& pair : pairs_) pair.radius_factor = failure.radius_factor(pair.law.effective_radius_m());
+}
+
+void DemSystem::set_law_scale(double scale) {
+  if (!(scale > 0.0 && scale <= 1.0)) throw std::invalid_argument("set_law_scale: scale must lie in (0, 1]");
+  law_scale_ = scale;
+  for (auto& pair : pairs_) pair.law = pair_law(pair.i, pair.j);
+  for (std::uint32_t i = 0; i < particles_.size(); ++i) wall_laws_[i] = wall_law(i);
+}
+
+void DemSystem::set_friction(double particle_friction, double wall_friction) {
+  material_.friction = particle_friction;
+  material_.wall_friction = wall_friction;
+  tangential_ = TangentialLaw(material_.poisson_ratio, particle_friction);
+  wall_tangential_ = TangentialLaw(material_.poisson_ratio, wall_friction);
+}
+
+void DemSystem::rebuild_neighbours() {
+  const std::vector<CandidatePair> candidates = find_candidate_pairs(particles_, skin_m_);
+  std::vector<PairContact> rebuilt;
+  rebuilt.reserve(candidates.size());
+  // Both lists are sorted by (i, j): a merge keeps every surviving contact's history.
+  std::size_t old = 0;
+  for (const CandidatePair& c : candidates) {
+    while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
+    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) {
+      rebuilt.push_back(pairs_[old]);
+    } else {
+      NormalLaw law = pair_law(c.i, c.j);
+      const double radius_factor = failure_ ? failure_->radius_factor(law.effective_radius_m()) : 0.0;
+      rebuilt.push_back(PairContact{c.i, c.j, law, radius_factor});
+    }
+  }
+  pairs_ = std::move(rebuilt);
+
+  const std::size_t n = particles_.size();
+  incidence_start_.assign(n + 1, 0);
+  for (const auto& pair : pairs_) ++incidence_start_[pair.i + 1], ++incidence_start_[pair.j + 1];
+  for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
+  incidence_.assign(incidence_start_[n], 0);
+  std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    incidence_[fill[pairs_[k].i]++] = static_cast<std::int64_t>(k) + 1;
+    incidence_[fill[pairs_[k].j]++] = -(static_cast<std::int64_t>(k) + 1);
+  }
+  x_at_build_ = particles_.x;
+  y_at_build_ = particles_.y;
+  z_at_build_ = particles_.z;
+  ++rebuilds_;
+}
+
+void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum) {
+  const Particles& p = particles_;
+  const double r = p.radius[i];
+  double overlap;
+  Eigen::Vector3d normal;  // from the wall into the particle
+  Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
+  if (wall == 0) {
+    overlap = r - p.z[i];
+    normal = Eigen::Vector3d(0, 0, 1);
+  } else if (wall == 1) {
+    const double rho = std::hypot(p.x[i], p.y[i]);
+    overlap = rho + r - mould_.inner_radius_m;
+    normal = rho > 0.0 ? Eigen::Vector3d(-p.x[i] / rho, -p.y[i] / rho, 0.0) : Eigen::Vector3d(1, 0, 0);
+  } else {
+    overlap = mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0;
+    normal = Eigen::Vector3d(0, 0, -1);
+    wall_velocity.z() = mould_.head_velocity_m_per_s;
+  }
+  WallContact& contact = walls_[wall][i];
+  if (overlap <= 0.0) {
+    contact = WallContact{};
+    return;
+  }
+  const NormalLaw& law = wall_laws_[i];
+  const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m});
+  contact.max_overlap_m = n.history.max_overlap_m;
+  contact.normal_force_N = n.force_N;
+  const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
+  const TangentialResponse t =
+      wall_tangential_.update({contact.tangential_N, contact.tangential_stiffness}, normal,
+                              relative_velocity * dt_s, law.kp(), n.force_N);
+  contact.tangential_N = t.history.force_N;
+  contact.tangential_stiffness = t.history.stiffness_N_per_m;
+  contact.breaks = p.may_fracture[i] && failure_ &&
+                   n.force_N >= p.strength_factor[i] * wall_radius_factor_[i] * law_scale_;
+  force_sum += n.force_N * normal + contact.tangential_N;
+}
+
+void DemSystem::compute_forces(double dt_s) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const long pair_count = static_cast<long>(pairs_.size());
+
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < pair_count; ++k) {
+    PairContact& c = pairs_[static_cast<std::size_t>(k)];
+    const double dx = p.x[c.i] - p.x[c.j], dy = p.y[c.i] - p.y[c.j], dz = p.z[c.i] - p.z[c.j];
+    const double distance_sq = dx * dx + dy * dy + dz * dz;
+    const double reach = p.radius[c.i] + p.radius[c.j];
+    c.breaks_i = c.breaks_j = false;
+    if (distance_sq >= reach * reach) {
+      // Open: deleted with its history (MODEL.md §3); the record stays as a candidate.
+      c.max_overlap_m = 0.0;
+      c.tangential_N.setZero();
+      c.tangential_stiffness = 0.0;
+      c.force_on_i.setZero();
+      c.normal_force_N = 0.0;
+      continue;
+    }
+    const double distance = std::sqrt(distance_sq);
+    const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
+    const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
+    c.max_overlap_m = nr.history.max_overlap_m;
+    c.normal_force_N = nr.force_N;
+    const Eigen::Vector3d relative_velocity(p.vx[c.i] - p.vx[c.j], p.vy[c.i] - p.vy[c.j], p.vz[c.i] - p.vz[c.j]);
+    const TangentialResponse tr = tangential_.update({c.tangential_N, c.tangential_stiffness}, normal,
+                                                     relative_velocity * dt_s, c.law.kp(), nr.force_N);
+    c.tangential_N = tr.history.force_N;
+    c.tangential_stiffness = tr.history.stiffness_N_per_m;
+    c.force_on_i = nr.force_N * normal + c.tangential_N;
+    if (failure_) {
+      // F_C of each particle at this contact's R0 (eq. 15); under deposition softening the
+      // comparison is made at the real force (there is no failure during deposition anyway).
+      const double threshold = c.radius_factor * law_scale_;
+      c.breaks_i = p.may_fracture[c.i] && nr.force_N >= p.strength_factor[c.i] * threshold;
+      c.breaks_j = p.may_fracture[c.j] && nr.force_N >= p.strength_factor[c.j] * threshold;
+    }
+  }
+
+  const double g = material_.gravity_m_per_s2;
+#pragma omp parallel for schedule(static)
+  for (long li = 0; li < static_cast<long>(n); ++li) {
+    const std::uint32_t i = static_cast<std::uint32_t>(li);
+    Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
+    for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
+      const std::int64_t e = incidence_[k];
+      if (e > 0)
+        force += pairs_[static_cast<std::size_t>(e - 1)].force_on_i;
+      else
+        force -= pairs_[static_cast<std::size_t>(-e - 1)].force_on_i;
+    }
+    for (int wall = 0; wall < wall_count; ++wall) wall_contact(i, wall, dt_s, force);
+    p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
+  }
+
+  // Observables in particle order: the same sum whatever the thread count.
+  WallForces sums;
+  for (std::size_t i = 0; i < n; ++i) {
+    sums.plate_N += walls_[0][i].normal_force_N;
+    sums.cylinder_radial_N += walls_[1][i].normal_force_N;
+    sums.head_N += walls_[2][i].normal_force_N;
+    sums.head_contacts += walls_[2][i].normal_force_N > 0.0;
+  }
+  wall_forces_ = sums;
+}
+
+void DemSystem::refresh_laws_of(std::uint32_t particle) {
+  for (std::uint32_t k = incidence_start_[particle]; k < incidence_start_[particle + 1]; ++k) {
+    const std::int64_t e = incidence_[k];
+    PairContact& c = pairs_[static_cast<std::size_t>(std::llabs(e) - 1)];
+    c.law = pair_law(c.i, c.j);
+  }
+  wall_laws_[particle] = wall_law(particle);
+}
+
+void DemSystem::apply_fractures() {
+  if (!failure_) return;
+  Particles& p = particles_;
+  std::vector<std::uint32_t> changed;
+  auto fracture = [&](std::uint32_t i, ContactKind kind, std::uint32_t partner, double force, double critical) {
+    if (!p.may_fracture[i]) return;  // already broke this step through another contact
+    p.fracture_count[i] += 1;
+    p.fractured[i] = 1;
+    const WeakeningOutcome outcome = weakening_->after_fracture(
+        {p.initial_modulus[i], p.youngs_modulus[i], p.fracture_count[i], 2.0 * p.radius[i]});
+    p.youngs_modulus[i] = outcome.modulus_Pa;
+    p.may_fracture[i] = outcome.may_fracture_again;
+    fractures_.push_back({i, time_s_, mould_.head_z_m, p.x[i], p.y[i], p.z[i], 2.0 * p.radius[i], kind, partner,
+                          force, critical});
+    changed.push_back(i);
+  };
+  // Fixed order: pairs by (i, j), then walls by particle.
+  for (const PairContact& c : pairs_) {
+    if (c.breaks_i) fracture(c.i, ContactKind::particle, c.j, c.normal_force_N, p.strength_factor[c.i] * c.radius_factor);
+    if (c.breaks_j) fracture(c.j, ContactKind::particle, c.i, c.normal_force_N, p.strength_factor[c.j] * c.radius_factor);
+  }
+  const ContactKind kinds[wall_count] = {ContactKind::plate, ContactKind::cylinder, ContactKind::head};
+  for (int wall = 0; wall < wall_count; ++wall)
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      if (walls_[wall][i].breaks)
+        fracture(i, kinds[wall], i, walls_[wall][i].normal_force_N, p.strength_factor[i] * wall_radius_factor_[i]);
+  // The weakened modulus acts from the next force evaluation on (MODEL.md §6).
+  for (std::uint32_t i : changed) refresh_laws_of(i);
+}
+
+void DemSystem::step(double dt_s) {
+  compute_forces(dt_s);
+  apply_fractures();
+  Particles& p = particles_;
+  const double zeta = material_.local_damping;
+  const long n = static_cast<long>(p.size());
+  double max_drift_sq = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_drift_sq)
+  for (long li = 0; li < n; ++li) {
+    const std::size_t i = static_cast<std::size_t>(li);
+    const double inverse_mass = 1.0 / p.mass[i];
+    // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
+    p.vx[i] += dt_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
+    p.vy[i] += dt_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
+    p.vz[i] += dt_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
+    p.x[i] += dt_s * p.vx[i];
+    p.y[i] += dt_s * p.vy[i];
+    p.z[i] += dt_s * p.vz[i];
+    const double ddx = p.x[i] - x_at_build_[i], ddy = p.y[i] - y_at_build_[i], ddz = p.z[i] - z_at_build_[i];
+    max_drift_sq = std::max(max_drift_sq, ddx * ddx + ddy * ddy + ddz * ddz);
+  }
+  if (mould_.head_present) mould_.head_z_m += dt_s * mould_.head_velocity_m_per_s;
+  time_s_ += dt_s;
+  ++steps_;
+  // Two particles each moving half the skin can just have closed the gap the skin left.
+  if (max_drift_sq > 0.25 * skin_m_ * skin_m_) rebuild_neighbours();
+}
+
+std::size_t DemSystem::contact_count() const {
+  std::size_t count = 0;
+  for (const auto& c : pairs_) count += c.normal_force_N > 0.0 || c.max_overlap_m > 0.0;
+  for (const auto& wall : walls_)
+    for (const auto& c : wall) count += c.max_overlap_m > 0.0;
+  return count;
+}
+
+double DemSystem::kinetic_energy_J() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e += 0.5 * particles_.mass[i] *
+         (particles_.vx[i] * particles_.vx[i] + particles_.vy[i] * particles_.vy[i] + particles_.vz[i] * particles_.vz[i]);
+  return e;
+}
+
+double DemSystem::gravitational_energy_J() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) e += particles_.mass[i] * material_.gravity_m_per_s2 * particles_.z[i];
+  return e;
+}
+
+double DemSystem::elastic_energy_J() const {
+  const Particles& p = particles_;
+  double e = 0.0;
+  for (const auto& c : pairs_) {
+    const double dx = p.x[c.i] - p.x[c.j], dy = p.y[c.i] - p.y[c.j], dz = p.z[c.i] - p.z[c.j];
+    const double overlap = p.radius[c.i] + p.radius[c.j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+    e += c.law.elastic_energy_J(overlap, NormalHistory{c.max_overlap_m});
+    e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = p.radius[i];
+    const double overlaps[wall_count] = {r - p.z[i], std::hypot(p.x[i], p.y[i]) + r - mould_.inner_radius_m,
+                                         mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0};
+    for (int wall = 0; wall < wall_count; ++wall) {
+      const WallContact& c = walls_[wall][i];
+      e += wall_laws_[i].elastic_energy_J(overlaps[wall], NormalHistory{c.max_overlap_m});
+      e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
+    }
+  }
+  return e;
+}
+
+std::vector<DemSystem::PairForce> DemSystem::pair_forces() const {
+  std::vector<PairForce> out;
+  for (const auto& c : pairs_)
+    if (c.normal_force_N > 0.0) out.push_back({c.i, c.j, c.normal_force_N});
+  return out;
+}
+
+void DemSystem::remove_particles(const std::vector<bool>& remove) {
+  if (remove.size() != particles_.size()) throw std::invalid_argument("remove_particles: size mismatch");
+  std::vector<std::int64_t> new_index(particles_.size(), -1);
+  Particles kept;
+  std::array<std::vector<WallContact>, wall_count> kept_walls;
+  std::vector<NormalLaw> kept_laws;
+  std::vector<double> kept_factor;
+  for (std::size_t i = 0, k = 0; i < particles_.size(); ++i) {
+    if (remove[i]) continue;
+    new_index[i] = static_cast<std::int64_t>(k++);
+    const Particles& p = particles_;
+    kept.add(p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i], p.initial_modulus[i]);
+    kept.vx.back() = p.vx[i], kept.vy.back() = p.vy[i], kept.vz.back() = p.vz[i];
+    kept.youngs_modulus.back() = p.youngs_modulus[i];
+    kept.strength_factor.back() = p.strength_factor[i];
+    kept.fractured.back() = p.fractured[i];
+    kept.may_fracture.back() = p.may_fracture[i];
+    kept.fracture_count.back() = p.fracture_count[i];
+    for (int wall = 0; wall < wall_count; ++wall) kept_walls[wall].push_back(walls_[wall][i]);
+    kept_laws.push_back(wall_laws_[i]);
+    kept_factor.push_back(wall_radius_factor_[i]);
+  }
+  std::vector<PairContact> kept_pairs;
+  for (const auto& c : pairs_) {
+    if (new_index[c.i] < 0 || new_index[c.j] < 0) continue;
+    PairContact moved = c;
+    moved.i = static_cast<std::uint32_t>(new_index[c.i]);
+    moved.j = static_cast<std::uint32_t>(new_index[c.j]);
+    kept_pairs.push_back(moved);
+  }
+  particles_ = std::move(kept);
+  walls_ = std::move(kept_walls);
+  wall_laws_ = std::move(kept_laws);
+  wall_radius_factor_ = std::move(kept_factor);
+  pairs_ = std::move(kept_pairs);  // still sorted: the renumbering keeps order
+  rebuild_neighbours();
+}
+
+}  // namespace ugm

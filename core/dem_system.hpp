@@ -1,0 +1,156 @@
+#pragma once
+// The DEM engine: spheres in the rigid mould, translation only (rotations locked, MODEL.md §2),
+// gravity, PFC local damping, the contact laws of §3-§4, failure (§5) and weakening (§6).
+//
+// One step is the leapfrog of PFC, in which local damping is defined:
+//   forces at x(t) from the contact histories and v(t - dt/2),
+//   v(t + dt/2) = v(t - dt/2) + dt (F - zeta |F| sign(v(t - dt/2))) / m, per component (eqs. 1-2),
+//   x(t + dt) = x(t) + dt v(t + dt/2).
+// Forces are computed per contact into the contact's own record, then summed onto particles in a
+// fixed order, so a run is bit-identical for any number of OpenMP threads (STYLE.md).
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/cell_grid.hpp"
+#include "core/mould.hpp"
+#include "core/normal_law.hpp"
+#include "core/particles.hpp"
+#include "core/tangential_law.hpp"
+#include "core/weakening.hpp"
+#include "core/weibull_failure.hpp"
+
+namespace ugm {
+
+struct MaterialParameters {
+  double poisson_ratio = 0.15;
+  double friction = 0.7;           // mu, particle-particle
+  double wall_friction = 0.7;      // mu_wall (MODEL.md §4 decision: a parameter, default as mu)
+  double local_damping = 0.1;      // zeta during loading (MODEL.md §2)
+  double gravity_m_per_s2 = 9.81;
+  NormalLawConstants normal_constants{};
+};
+
+struct FractureEvent {
+  std::uint32_t particle;
+  double time_s;
+  double head_z_m;
+  double x_m, y_m, z_m;
+  double diameter_m;
+  ContactKind contact;
+  std::uint32_t partner;           // the other particle for a particle contact
+  double normal_force_N;
+  double critical_force_N;
+};
+
+struct WallForces {
+  double head_N = 0.0;             // force the particles push the head up with (P_z)
+  double plate_N = 0.0;            // force on the bottom plate
+  double cylinder_radial_N = 0.0;  // sum of radial normal forces on the mould
+  int head_contacts = 0;
+};
+
+class DemSystem {
+ public:
+  DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m);
+
+  // Weibull failure and what follows it; without these calls nothing fractures. Quantiles are
+  // per particle, in (0, 1). The pointed-to objects must outlive the system.
+  void enable_failure(const WeibullFailure& failure, const Weakening& weakening, const std::vector<double>& quantiles);
+
+  // Deposition softening: every contact law becomes F(h) -> s F(h) (E and Fs scaled together, so
+  // hs, h1 and hL stay put); s = 1 is the real law.
+  void set_law_scale(double scale);
+  double law_scale() const { return law_scale_; }
+  void set_friction(double particle_friction, double wall_friction);
+  void set_local_damping(double zeta) { material_.local_damping = zeta; }
+
+  void step(double dt_s);
+
+  const Particles& particles() const { return particles_; }
+  Particles& particles_mutable() { return particles_; }  // for setup only; histories are kept
+  Mould& mould() { return mould_; }
+  const Mould& mould() const { return mould_; }
+  const MaterialParameters& material() const { return material_; }
+  double time_s() const { return time_s_; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+  const WallForces& wall_forces() const { return wall_forces_; }
+  const std::vector<FractureEvent>& fractures() const { return fractures_; }
+  std::size_t contact_count() const;  // pairs and walls with positive overlap
+
+  // Energies (J): kinetic at the half step, gravitational (z from the plate), elastic in the
+  // normal and tangential springs.
+  double kinetic_energy_J() const;
+  double gravitational_energy_J() const;
+  double elastic_energy_J() const;
+
+  // Normal force of each touching pair, for snapshots: (i, j, F_N).
+  struct PairForce {
+    std::uint32_t i, j;
+    double normal_force_N;
+  };
+  std::vector<PairForce> pair_forces() const;
+
+  // Drop particles (e.g. those above the fill line after deposition); histories of the rest stay.
+  void remove_particles(const std::vector<bool>& remove);
+
+ private:
+  struct PairContact {
+    std::uint32_t i, j;
+    NormalLaw law;
+    double radius_factor;          // R0^(2-3/m), for F_C
+    double max_overlap_m = 0.0;
+    Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
+    double tangential_stiffness = 0.0;
+    Eigen::Vector3d force_on_i = Eigen::Vector3d::Zero();
+    double normal_force_N = 0.0;
+    bool breaks_i = false, breaks_j = false;
+  };
+  struct WallContact {
+    double max_overlap_m = 0.0;
+    Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
+    double tangential_stiffness = 0.0;
+    double normal_force_N = 0.0;
+    bool breaks = false;
+  };
+  static constexpr int wall_count = 3;  // plate, cylinder, head
+
+  NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
+  NormalLaw wall_law(std::uint32_t i) const;
+  void rebuild_neighbours();
+  void compute_forces(double dt_s);
+  void apply_fractures();
+  void refresh_laws_of(std::uint32_t particle);
+  void wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum);
+
+  Particles particles_;
+  MaterialParameters material_;
+  Mould mould_;
+  double skin_m_;
+  double law_scale_ = 1.0;
+  TangentialLaw tangential_;
+  TangentialLaw wall_tangential_;
+  const WeibullFailure* failure_ = nullptr;
+  const Weakening* weakening_ = nullptr;
+
+  std::vector<PairContact> pairs_;
+  std::vector<std::uint32_t> incidence_start_;   // CSR: pairs touching each particle
+  std::vector<std::int64_t> incidence_;          // pair index + 1, negated when the particle is j
+  std::vector<NormalLaw> wall_laws_;
+  std::vector<double> wall_radius_factor_;
+  std::array<std::vector<WallContact>, wall_count> walls_;
+  std::vector<double> x_at_build_, y_at_build_, z_at_build_;
+
+  WallForces wall_forces_;
+  std::vector<FractureEvent> fractures_;
+  double time_s_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t rebuilds_ = 0;
+};
+
+}  // namespace ugm
