@@ -2,5 +2,6 @@ add_executable(ugmcalib
   main.cpp
   command_gradation.cpp
   command_laws.cpp
+  command_simulate.cpp
   gnuplot_figure.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   ugm::apps::add_gradation_command(app);
   ugm::apps::add_laws_command(app);
+  ugm::apps::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

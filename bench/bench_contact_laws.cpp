@@ -54,7 +54,7 @@ int main() {
     for (std::size_t i = 0; i < contacts; ++i) {
       const auto n = laws[i].evaluate(overlap[i] * scale, normal_history[i]);
       normal_history[i] = n.history;
-      const auto t = tangential.update(tangential_history[i], normal, slip, laws[i].kp(), n.force_N);
+      const auto t = tangential.update(tangential_history[i], normal, slip, laws[i].kp_two_thirds(), n.force_N);
       tangential_history[i] = t.history;
       checksum += n.force_N + t.history.force_N.x();
     }

@@ -19,10 +19,20 @@ add_library(ugm_core
   cell_grid.cpp
   dem_system.cpp
   time_step.cpp
+  porosity.cpp
+  specimen.cpp
+  experiment.cpp
+  compression_test.cpp
+  content_hash.cpp
+  packing_store.cpp
+  simulation.cpp
+  vtk_snapshot.cpp
   ${CMAKE_BINARY_DIR}/generated/build_version.cpp)
 add_dependencies(ugm_core ugmcalib_version_stamp)
 set_source_files_properties(${CMAKE_BINARY_DIR}/generated/build_version.cpp PROPERTIES GENERATED TRUE)
 target_include_directories(ugm_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ugm_core PUBLIC Eigen3::Eigen GSL::gsl)
+target_link_libraries(ugm_core PUBLIC Eigen3::Eigen GSL::gsl nlohmann_json::nlohmann_json)
 find_package(OpenMP REQUIRED)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(ugm_core PUBLIC OpenSSL::Crypto)
 target_link_libraries(ugm_core PUBLIC OpenMP::OpenMP_CXX)

@@ -69,6 +69,17 @@ void DemSystem::set_law_scale(double scale) {
   law_scale_ = scale;
   for (auto& pair : pairs_) pair.law = pair_law(pair.i, pair.j);
   for (std::uint32_t i = 0; i < particles_.size(); ++i) wall_laws_[i] = wall_law(i);
+  forget_contact_histories();
+}
+
+void DemSystem::forget_contact_histories() {
+  for (auto& pair : pairs_) {
+    pair.max_overlap_m = 0.0;
+    pair.tangential_N.setZero();
+    pair.tangential_stiffness = 0.0;
+  }
+  for (auto& wall : walls_)
+    for (auto& contact : wall) contact = WallContact{};
 }
 
 void DemSystem::set_friction(double particle_friction, double wall_friction) {
@@ -122,7 +133,13 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
     overlap = r - p.z[i];
     normal = Eigen::Vector3d(0, 0, 1);
   } else if (wall == 1) {
-    const double rho = std::hypot(p.x[i], p.y[i]);
+    const double rho_sq = p.x[i] * p.x[i] + p.y[i] * p.y[i];
+    const double clear = mould_.inner_radius_m - r;
+    if (clear > 0.0 && rho_sq < clear * clear) {  // the usual case: nowhere near the mould
+      walls_[wall][i] = WallContact{};
+      return;
+    }
+    const double rho = std::sqrt(rho_sq);
     overlap = rho + r - mould_.inner_radius_m;
     normal = rho > 0.0 ? Eigen::Vector3d(-p.x[i] / rho, -p.y[i] / rho, 0.0) : Eigen::Vector3d(1, 0, 0);
   } else {
@@ -142,7 +159,7 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
   const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
   const TangentialResponse t =
       wall_tangential_.update({contact.tangential_N, contact.tangential_stiffness}, normal,
-                              relative_velocity * dt_s, law.kp(), n.force_N);
+                              relative_velocity * dt_s, law.kp_two_thirds(), n.force_N);
   contact.tangential_N = t.history.force_N;
   contact.tangential_stiffness = t.history.stiffness_N_per_m;
   contact.breaks = p.may_fracture[i] && failure_ &&
@@ -178,7 +195,7 @@ void DemSystem::compute_forces(double dt_s) {
     c.normal_force_N = nr.force_N;
     const Eigen::Vector3d relative_velocity(p.vx[c.i] - p.vx[c.j], p.vy[c.i] - p.vy[c.j], p.vz[c.i] - p.vz[c.j]);
     const TangentialResponse tr = tangential_.update({c.tangential_N, c.tangential_stiffness}, normal,
-                                                     relative_velocity * dt_s, c.law.kp(), nr.force_N);
+                                                     relative_velocity * dt_s, c.law.kp_two_thirds(), nr.force_N);
     c.tangential_N = tr.history.force_N;
     c.tangential_stiffness = tr.history.stiffness_N_per_m;
     c.force_on_i = nr.force_N * normal + c.tangential_N;

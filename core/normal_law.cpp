@@ -23,6 +23,7 @@ NormalLaw::NormalLaw(double effective_radius_m, double effective_modulus_Pa,
     throw std::invalid_argument("NormalLaw: effective modulus must be positive");
   const double radius_scale = effective_radius_m / constants.reference_radius_m;
   kp_ = 4.0 / 3.0 * effective_modulus_Pa * std::sqrt(effective_radius_m);  // eq. 8
+  kp_two_thirds_ = pow_two_thirds(kp_);
   asperity_overlap_m_ = constants.asperity_overlap_m;                       // eq. 4
   asperity_force_N_ = constants.asperity_force_N * radius_scale;            // eq. 5
   asperity_slope_N_per_m_ = asperity_force_N_ / asperity_overlap_m_;

@@ -35,6 +35,7 @@ class NormalLaw {
 
   double effective_radius_m() const { return effective_radius_m_; }
   double kp() const { return kp_; }                               // eq. 8, N/m^1.5
+  double kp_two_thirds() const { return kp_two_thirds_; }         // kp^(2/3), for Mindlin's ks
   double asperity_overlap_m() const { return asperity_overlap_m_; }    // hs
   double asperity_force_N() const { return asperity_force_N_; }        // Fs
   double hertz_offset_m() const { return hertz_offset_m_; }            // h1, eq. 7
@@ -61,6 +62,7 @@ class NormalLaw {
  private:
   double effective_radius_m_;
   double kp_;
+  double kp_two_thirds_;
   double asperity_overlap_m_;
   double asperity_force_N_;
   double asperity_slope_N_per_m_;

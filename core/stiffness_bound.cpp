@@ -14,7 +14,7 @@ ContactStiffnessBound max_contact_stiffness(const NormalLaw& normal, const Tange
                                       normal.plastic_slope_N_per_m());
   const double kp_cbrt = std::cbrt(normal.kp());
   const double unloading_top = 1.5 * kp_cbrt * kp_cbrt * std::cbrt(force_bound_N);
-  return {std::max(loading_max, unloading_top), tangential.stiffness(normal.kp(), force_bound_N)};
+  return {std::max(loading_max, unloading_top), tangential.stiffness(normal.kp_two_thirds(), force_bound_N)};
 }
 
 }  // namespace ugm

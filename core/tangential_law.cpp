@@ -14,15 +14,14 @@ TangentialLaw::TangentialLaw(double poisson_ratio, double friction_coefficient)
     throw std::invalid_argument("TangentialLaw: friction coefficient must be >= 0");
 }
 
-double TangentialLaw::stiffness(double kp, double normal_force_N) const {
+double TangentialLaw::stiffness(double kp_two_thirds, double normal_force_N) const {
   if (normal_force_N <= 0.0) return 0.0;
-  const double kp_cbrt = std::cbrt(kp);
-  return mindlin_factor_ * kp_cbrt * kp_cbrt * std::cbrt(normal_force_N);
+  return mindlin_factor_ * kp_two_thirds * std::cbrt(normal_force_N);
 }
 
 TangentialResponse TangentialLaw::update(const TangentialHistory& previous,
                                          const Eigen::Vector3d& unit_normal,
-                                         const Eigen::Vector3d& displacement_increment_m, double kp,
+                                         const Eigen::Vector3d& displacement_increment_m, double kp_two_thirds,
                                          double normal_force_N) const {
   // The contact plane turns with the particles: bring the stored force into the current plane,
   // keeping its magnitude (a rotation, not a projection that would shrink it).
@@ -32,7 +31,7 @@ TangentialResponse TangentialLaw::update(const TangentialHistory& previous,
   const double in_plane_magnitude = force.norm();
   if (in_plane_magnitude > 0.0) force *= stored_magnitude / in_plane_magnitude;
 
-  const double ks = stiffness(kp, normal_force_N);
+  const double ks = stiffness(kp_two_thirds, normal_force_N);
   // Agnolin & Roux (2007): a softening spring keeps its stored displacement, not its force, so the
   // force falls with ks and unloading releases energy instead of creating it.
   if (ks < previous.stiffness_N_per_m) force *= ks / previous.stiffness_N_per_m;

@@ -24,14 +24,15 @@ class TangentialLaw {
 
   double friction_coefficient() const { return friction_coefficient_; }
 
-  // eq. 13: ks = [2(1-v)/(2-v)] * 1.5 * kp^(2/3) * F_N^(1/3).
-  double stiffness(double kp, double normal_force_N) const;
+  // eq. 13: ks = [2(1-v)/(2-v)] * 1.5 * kp^(2/3) * F_N^(1/3). Takes kp^(2/3), which a contact
+  // keeps (NormalLaw::kp_two_thirds), so the hot loop pays one cube root, not three.
+  double stiffness(double kp_two_thirds, double normal_force_N) const;
 
   // One step. `unit_normal` points from the second body to the first; `displacement_increment_m` is
   // the motion of the first body's contact point relative to the second's during the step (only
   // its tangential part is used: rotations are locked, so this is relative translation).
   TangentialResponse update(const TangentialHistory& previous, const Eigen::Vector3d& unit_normal,
-                            const Eigen::Vector3d& displacement_increment_m, double kp,
+                            const Eigen::Vector3d& displacement_increment_m, double kp_two_thirds,
                             double normal_force_N) const;
 
  private:

@@ -10,6 +10,7 @@ packages=(
   libgsl-dev           # quadrature, random numbers, distributions
   nlohmann-json3-dev   # JSON
   libsqlite3-dev sqlite3          # run database
+  libssl-dev           # SHA-256 content hashes (OpenSSL)
   catch2               # tests (v2)
   libcli11-dev         # command line
   gnuplot-nox          # figures (PNG via pngcairo)

@@ -23,7 +23,7 @@ TEST_CASE("no loading, unloading or tangential stiffness exceeds the bound", "[s
       // Unloading from h: the branch is stiffest at its top.
       const auto top = law.evaluate(h * (1 - 1e-9), ugm::NormalHistory{h});
       CHECK(top.stiffness_N_per_m <= bound.normal_N_per_m * (1 + 1e-9));
-      CHECK(tangential.stiffness(law.kp(), law.loading_force(h)) <= bound.tangential_N_per_m * (1 + 1e-12));
+      CHECK(tangential.stiffness(law.kp_two_thirds(), law.loading_force(h)) <= bound.tangential_N_per_m * (1 + 1e-12));
       largest_seen = std::max(largest_seen, top.stiffness_N_per_m);
     }
     // The bound is reached, not just safe: within 1 % of the stiffest branch found.

@@ -22,15 +22,16 @@ const Vector3d z_normal(0, 0, 1);
 
 TEST_CASE("Mindlin stiffness follows eq. 13", "[tangential]") {
   const TangentialLaw law(0.15, 0.7);
-  const double kp = pair_law.kp(), force = 500.0;
-  const double expected = 2.0 * (1 - 0.15) / (2 - 0.15) * 1.5 * std::pow(kp, 2.0 / 3.0) * std::pow(force, 1.0 / 3.0);
-  CHECK(law.stiffness(kp, force) == Approx(expected).epsilon(1e-12));
-  CHECK(law.stiffness(kp, 0.0) == 0.0);
+  const double force = 500.0;
+  const double expected =
+      2.0 * (1 - 0.15) / (2 - 0.15) * 1.5 * std::pow(pair_law.kp(), 2.0 / 3.0) * std::pow(force, 1.0 / 3.0);
+  CHECK(law.stiffness(pair_law.kp_two_thirds(), force) == Approx(expected).epsilon(1e-12));
+  CHECK(law.stiffness(pair_law.kp_two_thirds(), 0.0) == 0.0);
 }
 
 TEST_CASE("the tangential force sticks below mu F_N and slides at it", "[tangential]") {
   const TangentialLaw law(0.15, 0.7);
-  const double kp = pair_law.kp(), normal_force = 1000.0;
+  const double kp = pair_law.kp_two_thirds(), normal_force = 1000.0;
   const double ks = law.stiffness(kp, normal_force);
   SECTION("stick: elastic, opposing the displacement, exactly -ks * delta") {
     TangentialHistory history;
@@ -64,9 +65,9 @@ TEST_CASE("the tangential force sticks below mu F_N and slides at it", "[tangent
 
 TEST_CASE("the stored force turns with the contact plane and keeps its magnitude", "[tangential]") {
   const TangentialLaw law(0.15, 0.7);
-  TangentialHistory history{Vector3d(-100.0, 0, 0), law.stiffness(pair_law.kp(), 1000.0)};
+  TangentialHistory history{Vector3d(-100.0, 0, 0), law.stiffness(pair_law.kp_two_thirds(), 1000.0)};
   const Vector3d tilted = Vector3d(0.1, 0, 1).normalized();
-  const auto response = law.update(history, tilted, Vector3d::Zero(), pair_law.kp(), 1000.0);
+  const auto response = law.update(history, tilted, Vector3d::Zero(), pair_law.kp_two_thirds(), 1000.0);
   CHECK(response.history.force_N.norm() == Approx(100.0).epsilon(1e-12));
   CHECK(std::abs(response.history.force_N.dot(tilted)) < 1e-9);
 }
@@ -74,7 +75,7 @@ TEST_CASE("the stored force turns with the contact plane and keeps its magnitude
 TEST_CASE("Agnolin-Roux: unloading at fixed tangential displacement creates no elastic energy",
           "[tangential][energy]") {
   const TangentialLaw law(0.15, 0.7);
-  const double kp = pair_law.kp();
+  const double kp = pair_law.kp_two_thirds();
   const double loaded = 2000.0, unloaded = 300.0;
   // Shear at the loaded state, well inside the Coulomb limit.
   TangentialHistory history;
@@ -110,8 +111,8 @@ TEST_CASE("Agnolin-Roux: unloading at fixed tangential displacement creates no e
 
 TEST_CASE("a contact whose normal force vanishes carries no tangential force", "[tangential]") {
   const TangentialLaw law(0.15, 0.7);
-  TangentialHistory history{Vector3d(-50.0, 0, 0), law.stiffness(pair_law.kp(), 1000.0)};
-  const auto response = law.update(history, z_normal, Vector3d(1e-6, 0, 0), pair_law.kp(), 0.0);
+  TangentialHistory history{Vector3d(-50.0, 0, 0), law.stiffness(pair_law.kp_two_thirds(), 1000.0)};
+  const auto response = law.update(history, z_normal, Vector3d(1e-6, 0, 0), pair_law.kp_two_thirds(), 0.0);
   CHECK(response.history.force_N.norm() == 0.0);
 }
 

@@ -1,0 +1,148 @@
+// `ugmcalib simulate`: one confined compression test, from an experiment definition.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "apps/commands.hpp"
+#include "apps/gnuplot_figure.hpp"
+#include "core/atomic_file.hpp"
+#include "core/simulation.hpp"
+#include "core/units.hpp"
+#include "core/vtk_snapshot.hpp"
+
+namespace ugm::apps {
+
+namespace {
+
+struct SimulateOptions {
+  std::string experiment;
+  std::string experiments_root = "experiments";
+  ModelParameters parameters;
+  RunOptions run;
+  double speed_mm_per_s = 0.0;
+  std::string out;
+  bool vtk = false;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::string curve_csv(const RunResult& r) {
+  std::ostringstream s;
+  s << "compression_mm,force_kN,time_s,inertial_number,head_speed_mm_per_s,fractured,phase\n";
+  char line[200];
+  for (const auto& c : r.compression.curve) {
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.8f,%.4e,%.4f,%d,%s\n", units::m_to_mm(c.compression_m),
+                  units::N_to_kN(c.force_N), c.time_s, c.inertial_number, units::m_to_mm(c.head_speed_m_per_s),
+                  c.fractured, c.unloading ? "unloading" : "loading");
+    s << line;
+  }
+  return s.str();
+}
+
+std::string fractures_csv(const RunResult& r) {
+  std::ostringstream s;
+  s << "particle,time_s,compression_mm,x_mm,y_mm,z_mm,diameter_mm,contact,normal_force_N,critical_force_N\n";
+  char line[240];
+  for (const auto& f : r.fractures) {
+    std::snprintf(line, sizeof line, "%u,%.8f,%.6f,%.4f,%.4f,%.4f,%.4f,%s,%.3f,%.3f\n", f.particle, f.time_s,
+                  f.compression_mm, f.x_mm, f.y_mm, f.z_mm, f.diameter_mm, f.contact.c_str(), f.normal_force_N,
+                  f.critical_force_N);
+    s << line;
+  }
+  return s.str();
+}
+
+void run(SimulateOptions o) {
+  const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  o.parameters.validate();  // before any work
+  if (o.speed_mm_per_s > 0.0) o.run.speed_mm_per_s = o.speed_mm_per_s;
+  const std::filesystem::path out_dir = o.out;
+  if (!o.out.empty()) std::filesystem::create_directories(out_dir);
+
+  SimulationHooks hooks;
+  const auto start = std::chrono::steady_clock::now();
+  if (!o.quiet) {
+    hooks.message = [](const std::string& line) { std::cerr << line << "\n"; };
+    hooks.progress = [start](double fraction, const std::string& state) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = fraction > 0.01 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+      std::fprintf(stderr, "\r[%5.1f%%] %s, %.0f s, ETA %.0f s   ", 100.0 * fraction, state.c_str(), elapsed, eta);
+    };
+  }
+  if (o.vtk) {
+    if (o.out.empty()) throw std::invalid_argument("--vtk needs --out DIR for the snapshot files");
+    hooks.snapshot = [out_dir](const std::string& stage, const DemSystem& system, double) {
+      write_vtk_snapshot(out_dir / ("snapshot_" + stage + ".vtp"), system);
+    };
+  }
+  if (!o.quiet)
+    std::cerr << "simulating " << experiment.id << " (packing seed " << o.run.packing_seed << ", strength seed "
+              << o.run.strength_seed << ")\n";
+  const RunResult result = simulate(experiment, o.parameters, o.run, hooks);
+  if (!o.quiet) std::cerr << "\n";
+
+  const nlohmann::ordered_json summary = result.summary_json();
+  if (!o.out.empty()) {
+    write_file_atomically(out_dir / "curve.csv", curve_csv(result));
+    write_file_atomically(out_dir / "fractures.csv", fractures_csv(result));
+    write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
+    try {
+      draw({"curve", curve_csv(result),
+            "set title '" + experiment.id + ": P_z(u_z), Bg " + std::to_string(result.bg_percent).substr(0, 5) +
+                " %' noenhanced\nset xlabel 'compression u_z (mm)'\nset ylabel 'head force P_z (kN)'\n"
+                "plot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'\n"},
+           out_dir);
+    } catch (const std::exception& error) {
+      std::cerr << "warning: " << error.what() << "\n";
+    }
+  }
+  if (o.json) {
+    std::cout << summary.dump() << "\n";
+  } else {
+    std::printf("%s: %zu particles, porosity %.4f, Bg %.3f %%, %zu fractured, peak %.2f kN at %.3f mm, max I %.2e, "
+                "%llu steps of %.3g s, %.1f s, %.3g particle-steps/s\n",
+                experiment.id.c_str(), result.n_particles, result.porosity, result.bg_percent, result.n_fractured,
+                result.compression.peak_force_N / 1e3, units::m_to_mm(result.compression.compression_at_peak_m),
+                result.compression.max_inertial_number, static_cast<unsigned long long>(result.compression.steps),
+                result.compression.time_step_s, result.wall_s, result.particle_steps_per_s);
+  }
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Simulate one confined compression test of an experiment");
+  cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a path to an experiment folder")->required();
+  cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
+  cmd->add_option("--E-GPa", o->parameters.E_GPa, "particle Young's modulus")->capture_default_str();
+  cmd->add_option("--sigma-w-MPa", o->parameters.sigma_w_MPa, "Weibull stress")->capture_default_str();
+  cmd->add_option("--cw", o->parameters.cw, "stiffness reduction after fracture, 0 < cw <= 1")->capture_default_str();
+  cmd->add_option("--m", o->parameters.m, "Weibull modulus")->capture_default_str();
+  cmd->add_option("--mu", o->parameters.mu, "particle-particle friction")->capture_default_str();
+  cmd->add_option("--mu-wall", o->parameters.mu_wall, "particle-wall friction")->capture_default_str();
+  cmd->add_option("--nu", o->parameters.nu, "Poisson ratio")->capture_default_str();
+  cmd->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
+  cmd->add_option("--strength-seed", o->run.strength_seed, "seed of the particle strengths")->capture_default_str();
+  cmd->add_option("--speed-mm-per-s", o->speed_mm_per_s,
+                  "fixed head speed; default: controlled so the inertial number stays near 2.5e-4")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
+  cmd->add_option("--threads", o->run.threads, "OpenMP threads (0: all)")->capture_default_str();
+  cmd->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
+  cmd->add_option("--out", o->out, "folder for curve.csv, fractures.csv, summary.json (and snapshots)");
+  cmd->add_flag("--vtk", o->vtk, "write ParaView snapshots (.vtp) at the preload, each quarter of Pmax, the peak and the end");
+  cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
+  cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace ugm::apps

@@ -1,0 +1,153 @@
+#include "core/compression_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "core/time_step.hpp"
+
+namespace ugm {
+
+namespace {
+
+constexpr int speed_update_interval = 200;
+constexpr double max_speed_change = 0.1;
+constexpr int stability_check_interval = 500;
+constexpr double runaway_speed_m_per_s = 5.0;  // no particle in a quasi-static test gets near this
+
+void check_stability(const DemSystem& system) {
+  const Particles& p = system.particles();
+  const Mould& mould = system.mould();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double speed = std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
+    const double rho = std::hypot(p.x[i], p.y[i]);
+    std::string cause;
+    if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + speed)) cause = "position or velocity is not finite";
+    else if (speed > runaway_speed_m_per_s) cause = "speed " + std::to_string(speed) + " m/s";
+    else if (rho > mould.inner_radius_m + p.radius[i] || p.z[i] < -p.radius[i] ||
+             (mould.head_present && p.z[i] > mould.head_z_m + p.radius[i]))
+      cause = "left the mould";
+    if (cause.empty()) continue;
+    std::ostringstream message;
+    message << "unstable at step " << system.steps() << " (t = " << system.time_s() << " s): particle " << i
+            << " (d = " << 2e3 * p.radius[i] << " mm at z = " << 1e3 * p.z[i] << " mm): " << cause
+            << "; likely cause: time step too large for the contact stiffness (lower the time-step safety factor) "
+               "or a head speed far from quasi-static";
+    throw SimulationFailure(message.str());
+  }
+}
+
+}  // namespace
+
+CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, const SnapshotSink& snapshot,
+                                   const CompressionProgress& progress) {
+  CompressionOutcome out;
+  const Particles& p = system.particles();
+  const TimeStepChoice dt_choice = stable_time_step(p, system.material(), spec.time_step_safety, 1.0);
+  const double dt = dt_choice.time_step_s;
+  out.time_step_s = dt;
+  out.time_step_safety = dt_choice.safety_factor;
+  out.critical_time_step_s = dt_choice.critical_time_step_s;
+  double d_max = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) d_max = std::max(d_max, 2 * p.radius[i]), top = std::max(top, p.z[i] + p.radius[i]);
+
+  Mould& mould = system.mould();
+  constexpr double head_gap_m = 0.5e-3;  // "just above the packing"
+  mould.head_present = true;
+  mould.head_z_m = top + head_gap_m;
+  double speed = spec.fixed_speed_m_per_s.value_or(spec.approach_speed_m_per_s);
+  mould.head_velocity_m_per_s = -speed;
+  const double area = M_PI * mould.inner_radius_m * mould.inner_radius_m;
+
+  bool preloaded = false, unloading = false;
+  double next_record = 0.0;
+  double next_snapshot_force = 0.25 * spec.pmax_N;
+  const std::uint64_t first_step = system.steps();
+  double inertial_number = 0.0;
+  auto compression = [&] { return preloaded ? out.preload_head_z_m - mould.head_z_m : 0.0; };
+  auto record = [&] {
+    out.curve.push_back({compression(), system.wall_forces().head_N, system.time_s(), inertial_number, speed,
+                         static_cast<int>(system.fractures().size()), unloading});
+  };
+
+  for (std::uint64_t k = 1;; ++k) {
+    system.step(dt);
+    const double force = system.wall_forces().head_N;
+    if (k % stability_check_interval == 0) check_stability(system);
+
+    if (!preloaded && force >= spec.preload_N) {
+      preloaded = true;
+      out.preload_head_z_m = mould.head_z_m;
+      out.specimen_height_at_preload_m = mould.head_z_m;
+      record();
+      next_record = spec.record_every_m;
+      if (snapshot) snapshot("preload", system, 0.0);
+    }
+    if (!preloaded) {
+      if (system.time_s() > 0 && (top - mould.head_z_m) > spec.max_travel_m)
+        throw SimulationFailure("the head travelled " + std::to_string(1e3 * (top - mould.head_z_m)) +
+                                " mm without reaching the preload: the specimen does not carry load");
+      continue;
+    }
+
+    const double height = mould.head_z_m;
+    const double sigma_z = force / area;
+    const double sigma_lateral = system.wall_forces().cylinder_radial_N / (2.0 * M_PI * mould.inner_radius_m * height);
+    const double sigma_mean = (sigma_z + 2.0 * sigma_lateral) / 3.0;
+    if (sigma_mean > 0.0) inertial_number = speed / height * d_max * std::sqrt(spec.density_kg_m3 / sigma_mean);  // eq. 21
+    if (!unloading) out.max_inertial_number = std::max(out.max_inertial_number, inertial_number);
+
+    if (!spec.fixed_speed_m_per_s && k % speed_update_interval == 0 && sigma_mean > 0.0) {
+      const double wanted = std::min(spec.max_speed_m_per_s, spec.target_inertial_number * height *
+                                                                 std::sqrt(sigma_mean / spec.density_kg_m3) / d_max);
+      speed = std::clamp(wanted, speed * (1 - max_speed_change), speed * (1 + max_speed_change));
+      mould.head_velocity_m_per_s = unloading ? speed : -speed;
+    }
+
+    const double travel = compression();
+    if (!unloading) {
+      if (force > out.peak_force_N) out.peak_force_N = force, out.compression_at_peak_m = travel;
+      if (travel >= next_record) {
+        record();
+        next_record = travel + spec.record_every_m;
+      }
+      if (snapshot && force >= next_snapshot_force && force < spec.pmax_N) {
+        snapshot("load_" + std::to_string(static_cast<int>(std::round(100 * next_snapshot_force / spec.pmax_N))) + "pct",
+                 system, travel);
+        next_snapshot_force += 0.25 * spec.pmax_N;
+      }
+      if (force >= spec.pmax_N) {
+        record();
+        if (snapshot) snapshot("peak", system, travel);
+        unloading = true;
+        mould.head_velocity_m_per_s = speed;
+        next_record = travel - spec.record_every_m;
+      }
+      if (travel > spec.max_travel_m)
+        throw SimulationFailure("the head travelled " + std::to_string(1e3 * travel) + " mm after the preload without reaching Pmax " +
+                                std::to_string(spec.pmax_N / 1e3) + " kN (peak " + std::to_string(out.peak_force_N / 1e3) + " kN)");
+    } else {
+      if (travel <= next_record) {
+        record();
+        next_record = travel - spec.record_every_m;
+      }
+      if (force < spec.unload_until_fraction * spec.pmax_N || travel < 0.0) {
+        record();
+        if (snapshot) snapshot("unloaded", system, travel);
+        break;
+      }
+    }
+    if (progress && k % 2000 == 0) {
+      const double fraction = unloading ? 0.9 + 0.1 * (1.0 - force / spec.pmax_N) : 0.9 * force / spec.pmax_N;
+      char line[160];
+      std::snprintf(line, sizeof line, "u %.3f mm, P %.2f kN, I %.2e, %zu fractured", 1e3 * travel, force / 1e3,
+                    inertial_number, system.fractures().size());
+      progress(std::clamp(fraction, 0.0, 1.0), line);
+    }
+  }
+  out.steps = system.steps() - first_step;
+  return out;
+}
+
+}  // namespace ugm

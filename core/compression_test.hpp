@@ -1,0 +1,72 @@
+#pragma once
+// The laterally confined uniaxial compression test (MODEL.md §1, §8): the head approaches the
+// packing, the displacement origin is set where P_z first reaches the preload, the head moves down
+// until P_z >= Pmax, then back up until the specimen lets go of it.
+//
+// Head speed (decision, issue 3): after the preload it is controlled by the inertial number,
+// v = I_target H sqrt(sigma_mean / rho) / d_max (eq. 21 solved for the strain rate), with
+// I_target = 2.5e-4, a quarter of the quasi-static limit 1e-3; the speed is updated every 200 steps
+// and changes by at most 10 % per update. Before the preload (approach) it is fixed. A fixed speed
+// may be given instead (--speed-mm-per-s).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/dem_system.hpp"
+
+namespace ugm {
+
+struct LoadingSpec {
+  double preload_N = 1e3;
+  double pmax_N = 35e3;
+  double density_kg_m3 = 2650.0;
+  std::optional<double> fixed_speed_m_per_s;   // none: controlled by the inertial number
+  double target_inertial_number = 2.5e-4;
+  double approach_speed_m_per_s = 20e-3;
+  double max_speed_m_per_s = 0.2;
+  double record_every_m = 0.05e-3;             // P_z(u_z) at least every 0.05 mm of head travel
+  double time_step_safety = 0.35;
+  double unload_until_fraction = 0.01;         // stop unloading when P_z < this * Pmax
+  double max_travel_m = 0.06;                  // give up (as failed) beyond this head travel
+};
+
+struct CurvePoint {
+  double compression_m;      // head travel since P_z first reached the preload
+  double force_N;            // P_z
+  double time_s;
+  double inertial_number;
+  double head_speed_m_per_s;
+  int fractured;             // particles fractured so far
+  bool unloading;
+};
+
+struct CompressionOutcome {
+  std::vector<CurvePoint> curve;
+  double peak_force_N = 0.0;
+  double compression_at_peak_m = 0.0;
+  double max_inertial_number = 0.0;            // after the preload, while loading
+  double time_step_s = 0.0;
+  double time_step_safety = 0.0;
+  double critical_time_step_s = 0.0;
+  std::uint64_t steps = 0;
+  double preload_head_z_m = 0.0;
+  double specimen_height_at_preload_m = 0.0;
+};
+
+// Thrown when a run goes unstable: the message names the step, the particle and the likely cause.
+struct SimulationFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Snapshot hook: called at the preload, every quarter of Pmax, at the peak and at the end.
+using SnapshotSink = std::function<void(const std::string& stage, const DemSystem& system, double compression_m)>;
+// Progress hook: fraction done (by force, then unloading), and a line of state.
+using CompressionProgress = std::function<void(double fraction, const std::string& state)>;
+
+CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec,
+                                   const SnapshotSink& snapshot = {}, const CompressionProgress& progress = {});
+
+}  // namespace ugm

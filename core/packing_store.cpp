@@ -1,0 +1,140 @@
+#include "core/packing_store.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/atomic_file.hpp"
+#include "core/content_hash.hpp"
+
+namespace ugm {
+
+void write_packing_csv(const std::filesystem::path& file, const Packing& packing) {
+  std::string text = "id,d_m,x_m,y_m,z_m\n";
+  char line[160];
+  for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g\n", i + 1, 2.0 * packing.radius_m[i], packing.x_m[i],
+                  packing.y_m[i], packing.z_m[i]);
+    text += line;
+  }
+  write_file_atomically(file, text);
+}
+
+Packing read_packing_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot be read");
+  std::string header;
+  std::getline(in, header);
+  if (!header.empty() && header.back() == '\r') header.pop_back();
+  if (header != "id,d_m,x_m,y_m,z_m")
+    throw std::invalid_argument(file.string() + ": line 1: header '" + header + "'; expected 'id,d_m,x_m,y_m,z_m'");
+  Packing packing;
+  std::string line;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line == "\r") continue;
+    std::istringstream row(line);
+    std::string cell;
+    double values[5];
+    for (int c = 0; c < 5; ++c) {
+      if (!std::getline(row, cell, ','))
+        throw std::invalid_argument(file.string() + ": line " + std::to_string(number) + ": expected 5 columns in '" + line + "'");
+      try {
+        std::size_t used = 0;
+        values[c] = std::stod(cell, &used);
+        if (used != cell.size() && cell.substr(used) != "\r") throw std::invalid_argument("trailing text");
+      } catch (const std::exception&) {
+        throw std::invalid_argument(file.string() + ": line " + std::to_string(number) + ": value '" + cell +
+                                    "' is not a number");
+      }
+    }
+    if (!(values[1] > 0.0))
+      throw std::invalid_argument(file.string() + ": line " + std::to_string(number) + ": d_m " + cell + " must be positive");
+    packing.radius_m.push_back(values[1] / 2.0);
+    packing.x_m.push_back(values[2]);
+    packing.y_m.push_back(values[3]);
+    packing.z_m.push_back(values[4]);
+  }
+  if (packing.radius_m.empty()) throw std::invalid_argument(file.string() + ": no particles");
+  return packing;
+}
+
+nlohmann::json specimen_spec_json(const SpecimenSpec& spec) {
+  nlohmann::json sizes;
+  if (const auto* equal = std::get_if<EqualSpheres>(&spec.sizes)) {
+    sizes = {{"kind", "equal"}, {"diameter_m", equal->diameter_m}};
+  } else {
+    const auto& g = std::get<VolumeGradation>(spec.sizes);
+    nlohmann::json table = nlohmann::json::array();
+    for (double d : g.breakpoints_m()) table.push_back({d, g.passing_fraction(d)});
+    // The breakpoints and a fine sampling pin a gradation down, whatever its representation.
+    for (int k = 0; k <= 64; ++k) {
+      const double d = g.min_diameter_m() + (g.max_diameter_m() - g.min_diameter_m()) * k / 64.0;
+      table.push_back({d, g.passing_fraction(d)});
+    }
+    sizes = {{"kind", "gradation"}, {"samples", table}};
+  }
+  return {{"generator", packing_generator_version},
+          {"sizes", sizes},
+          {"solid_mass_kg", spec.solid_mass_kg},
+          {"density_kg_m3", spec.density_kg_m3},
+          {"mould_radius_m", spec.mould_radius_m},
+          {"target_porosity", spec.target_porosity},
+          {"porosity_tolerance", spec.porosity_tolerance},
+          {"packing_seed", spec.packing_seed},
+          {"reference_modulus_Pa", spec.reference_modulus_Pa},
+          {"friction", spec.friction},
+          {"wall_friction", spec.wall_friction},
+          {"poisson_ratio", spec.poisson_ratio}};
+}
+
+std::string packing_key(const SpecimenSpec& spec) { return sha256_hex(specimen_spec_json(spec).dump()).substr(0, 24); }
+
+CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem::path& cache_dir,
+                             const std::string& family, const ProgressSink& progress) {
+  namespace fs = std::filesystem;
+  SpecimenSpec spec = spec_in;
+  const std::string key = packing_key(spec);
+  const fs::path folder = cache_dir / "packings";
+  const fs::path csv = folder / (key + ".csv");
+  const fs::path meta = folder / (key + ".json");
+  if (fs::exists(csv) && fs::exists(meta)) {
+    std::ifstream in(meta);
+    const nlohmann::json m = nlohmann::json::parse(in);
+    Packing packing = read_packing_csv(csv);
+    packing.porosity = m.at("porosity");
+    packing.top_m = m.at("top_m");
+    packing.deposition_friction = m.at("deposition_friction");
+    packing.attempts = m.at("attempts");
+    packing.steps = m.at("steps");
+    packing.wall_s = m.at("wall_s");
+    packing.generator_version = m.at("generator");
+    return {packing, true, csv};
+  }
+  fs::create_directories(folder);
+  const fs::path hint = folder / ("family-" + sha256_hex(family).substr(0, 16) + ".json");
+  if (spec.first_deposition_friction < 0.0 && fs::exists(hint)) {
+    std::ifstream in(hint);
+    spec.first_deposition_friction = nlohmann::json::parse(in).at("deposition_friction");
+  }
+  const Packing made = prepare_packing(spec, progress);
+  write_packing_csv(csv, made);
+  const nlohmann::json m = {{"generator", made.generator_version},
+                            {"porosity", made.porosity},
+                            {"top_m", made.top_m},
+                            {"deposition_friction", made.deposition_friction},
+                            {"attempts", made.attempts},
+                            {"steps", made.steps},
+                            {"wall_s", made.wall_s},
+                            {"n_particles", made.radius_m.size()},
+                            {"spec", specimen_spec_json(spec_in)}};
+  write_file_atomically(meta, m.dump(2) + "\n");
+  write_file_atomically(hint, nlohmann::json{{"deposition_friction", made.deposition_friction}}.dump() + "\n");
+  Packing reread = read_packing_csv(csv);
+  reread.porosity = made.porosity, reread.top_m = made.top_m, reread.deposition_friction = made.deposition_friction;
+  reread.attempts = made.attempts, reread.steps = made.steps, reread.wall_s = made.wall_s;
+  reread.generator_version = made.generator_version;
+  return {reread, false, csv};
+}
+
+}  // namespace ugm

@@ -1,0 +1,170 @@
+#include "core/simulation.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/fragment_model.hpp"
+#include "core/model_registry.hpp"
+#include "core/packing_store.hpp"
+#include "core/seeded_random.hpp"
+#include "core/sieve_analysis.hpp"
+#include "core/units.hpp"
+
+namespace ugm {
+
+namespace {
+void require(bool ok, const std::string& name, double value, const std::string& expected) {
+  if (!ok) throw std::invalid_argument("parameter " + name + " = " + std::to_string(value) + ": expected " + expected);
+}
+}  // namespace
+
+void ModelParameters::validate() const {
+  require(E_GPa > 0.0 && std::isfinite(E_GPa), "E_GPa", E_GPa, "E > 0");
+  require(sigma_w_MPa > 0.0 && std::isfinite(sigma_w_MPa), "sigma_w_MPa", sigma_w_MPa, "sigma_w > 0");
+  require(cw > 0.0 && cw <= 1.0, "cw", cw, "0 < cw <= 1");
+  require(m > 0.0 && std::isfinite(m), "m", m, "m > 0");
+  require(mu >= 0.0 && std::isfinite(mu), "mu", mu, "mu >= 0");
+  require(mu_wall >= 0.0 && std::isfinite(mu_wall), "mu_wall", mu_wall, "mu_wall >= 0");
+  require(nu >= 0.0 && nu < 0.5, "nu", nu, "0 <= nu < 0.5");
+  const ModelRegistry registry = builtin_model_registry();
+  registry.make_weakening(weakening, {{"cw", cw}});
+  registry.make_fragment_model(fragments, {});
+}
+
+nlohmann::ordered_json ModelParameters::to_json() const {
+  nlohmann::ordered_json j = {{"E_GPa", E_GPa},         {"sigma_w_MPa", sigma_w_MPa}, {"cw", cw},
+                              {"m", m},                 {"mu", mu},                   {"mu_wall", mu_wall},
+                              {"nu", nu},               {"weakening", weakening},     {"fragments", fragments}};
+  return j;
+}
+
+SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters, std::uint64_t packing_seed) {
+  SpecimenSpec spec{EqualSpheres{units::mm_to_m(e.dem.diameter_mm)}, units::g_to_kg(e.mass_g)};
+  if (e.dem.kind == DemRepresentation::Kind::gradation) {
+    std::vector<double> sieves_m, passing;
+    for (double s : e.gradation_sieves_mm) sieves_m.push_back(units::mm_to_m(s));
+    for (double q : e.gradation_passing_percent) passing.push_back(q / 100.0);
+    spec.sizes = VolumeGradation::sieve_table(sieves_m, passing);
+  }
+  spec.density_kg_m3 = e.density_kg_m3;
+  spec.mould_radius_m = units::mm_to_m(e.mould_inner_diameter_mm) / 2.0;
+  spec.target_porosity = e.target_porosity();
+  spec.packing_seed = packing_seed;
+  spec.friction = parameters.mu;
+  spec.wall_friction = parameters.mu_wall;
+  spec.poisson_ratio = parameters.nu;
+  return spec;
+}
+
+RunResult simulate(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options,
+                   const SimulationHooks& hooks) {
+  parameters.validate();
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  RunResult result;
+  result.experiment_id = experiment.id;
+  result.parameters = parameters;
+  result.options = options;
+  result.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+
+  const SpecimenSpec spec = specimen_for(experiment, parameters, options.packing_seed);
+  const CachedPacking cached = obtain_packing(spec, options.cache_dir, experiment.id, hooks.message);
+  const Packing& packing = cached.packing;
+  result.n_particles = packing.radius_m.size();
+  result.porosity = packing.porosity;
+  result.deposition_friction = packing.deposition_friction;
+  result.packing_from_cache = cached.from_cache;
+  result.packing_wall_s = packing.wall_s;
+
+  const double modulus = units::GPa_to_Pa(parameters.E_GPa);
+  Particles particles;
+  for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
+    const double r = packing.radius_m[i];
+    particles.add(packing.x_m[i], packing.y_m[i], packing.z_m[i], r, spec.density_kg_m3 * 4.0 / 3.0 * M_PI * r * r * r,
+                  modulus);
+  }
+  MaterialParameters material;
+  material.poisson_ratio = parameters.nu;
+  material.friction = parameters.mu;
+  material.wall_friction = parameters.mu_wall;
+  Mould mould{spec.mould_radius_m, 1e9, 0.0, false};
+  const double d_min = 2.0 * *std::min_element(packing.radius_m.begin(), packing.radius_m.end());
+  DemSystem system(std::move(particles), material, mould, std::min(1e-3, 0.25 * d_min));
+
+  const ModelRegistry registry = builtin_model_registry();
+  const WeibullFailure failure({units::MPa_to_Pa(parameters.sigma_w_MPa), parameters.m});
+  const auto weakening = registry.make_weakening(parameters.weakening, {{"cw", parameters.cw}});
+  const auto fragments = registry.make_fragment_model(parameters.fragments, {});
+  SeededRandom strength(options.strength_seed);
+  std::vector<double> quantiles(result.n_particles);
+  for (double& u : quantiles) u = strength.uniform_open();
+  system.enable_failure(failure, *weakening, quantiles);
+
+  LoadingSpec loading;
+  loading.preload_N = units::kN_to_N(experiment.preload_kN);
+  loading.pmax_N = units::kN_to_N(experiment.pmax_kN);
+  loading.density_kg_m3 = spec.density_kg_m3;
+  if (options.speed_mm_per_s) loading.fixed_speed_m_per_s = units::mm_to_m(*options.speed_mm_per_s);
+  loading.time_step_safety = options.time_step_safety;
+
+  const auto start = std::chrono::steady_clock::now();
+  result.compression = run_compression(system, loading, hooks.snapshot, hooks.progress);
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.particle_steps_per_s = double(result.n_particles) * double(result.compression.steps) / result.wall_s;
+
+  const double preload_z = result.compression.preload_head_z_m;
+  for (const FractureEvent& f : system.fractures())
+    result.fractures.push_back({f.particle, f.time_s, units::m_to_mm(preload_z - f.head_z_m), units::m_to_mm(f.x_m),
+                                units::m_to_mm(f.y_m), units::m_to_mm(f.z_m), units::m_to_mm(f.diameter_m),
+                                contact_kind_name(f.contact), f.normal_force_N, f.critical_force_N});
+
+  std::vector<double> sieves_m;
+  for (double s : experiment.sieves_mm) sieves_m.push_back(units::mm_to_m(s));
+  const SieveSet sieves(sieves_m);
+  std::vector<double> diameters;
+  std::vector<bool> fractured;
+  for (std::size_t i = 0; i < result.n_particles; ++i) {
+    diameters.push_back(2.0 * system.particles().radius[i]);
+    fractured.push_back(system.particles().fractured[i] != 0);
+    result.n_fractured += fractured.back();
+  }
+  result.sieves_mm = experiment.sieves_mm;
+  result.retained_before_percent = sieve_spheres(sieves, diameters).retained_percent();
+  result.retained_after_percent = sieve_after_fracture(sieves, diameters, fractured, *fragments).retained_percent();
+  result.bg_percent = breakage_index_percent(result.retained_before_percent, result.retained_after_percent);
+  return result;
+}
+
+nlohmann::ordered_json RunResult::summary_json() const {
+  nlohmann::ordered_json j;
+  j["experiment"] = experiment_id;
+  j["parameters"] = parameters.to_json();
+  j["packing_seed"] = options.packing_seed;
+  j["strength_seed"] = options.strength_seed;
+  j["n_particles"] = n_particles;
+  j["porosity"] = porosity;
+  j["deposition_friction"] = deposition_friction;
+  j["packing_from_cache"] = packing_from_cache;
+  j["bg_percent"] = bg_percent;
+  j["n_fractured"] = n_fractured;
+  j["peak_force_kN"] = compression.peak_force_N / 1e3;
+  j["max_compression_mm"] = units::m_to_mm(compression.compression_at_peak_m);
+  j["max_inertial_number"] = compression.max_inertial_number;
+  j["steps"] = compression.steps;
+  j["time_step_s"] = compression.time_step_s;
+  j["time_step_safety_factor"] = compression.time_step_safety;
+  j["critical_time_step_s"] = compression.critical_time_step_s;
+  j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number (target 2.5e-4)";
+  j["wall_s"] = wall_s;
+  j["packing_wall_s"] = packing_from_cache ? 0.0 : packing_wall_s;
+  j["particle_steps_per_s"] = particle_steps_per_s;
+  j["threads"] = threads;
+  j["sieves_mm"] = sieves_mm;
+  j["retained_before_percent"] = retained_before_percent;
+  j["retained_after_percent"] = retained_after_percent;
+  return j;
+}
+
+}  // namespace ugm

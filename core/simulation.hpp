@@ -1,0 +1,90 @@
+#pragma once
+// One simulated test as a value: RunSpec in, RunResult out (STYLE.md). Everything that simulates —
+// `ugmcalib simulate`, the calibration, the scatter study, the synthetic laboratory — goes through
+// `simulate`.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/compression_test.hpp"
+#include "core/experiment.hpp"
+#include "core/parameter_set.hpp"
+#include "core/specimen.hpp"
+
+namespace ugm {
+
+struct ModelParameters {
+  double E_GPa = 45.0;          // Table 3 of the paper
+  double sigma_w_MPa = 300.0;
+  double cw = 0.3;
+  double m = 3.87;
+  double mu = 0.7;
+  double mu_wall = 0.7;
+  double nu = 0.15;
+  std::string weakening = "stiffness-reduction";
+  std::string fragments = "next-smaller-sieve";
+
+  // Throws std::invalid_argument naming the parameter, its value and the range expected.
+  void validate() const;
+  nlohmann::ordered_json to_json() const;  // canonical: fixed key order, units in the names
+};
+
+struct RunOptions {
+  std::uint64_t packing_seed = 1;
+  std::uint64_t strength_seed = 1;
+  std::optional<double> speed_mm_per_s;   // none: head speed controlled by the inertial number
+  double time_step_safety = 0.35;
+  std::filesystem::path cache_dir = ".ugmcalib-cache";
+  int threads = 0;                        // 0: OpenMP's default
+};
+
+struct FractureRecord {
+  std::uint32_t particle;
+  double time_s;
+  double compression_mm;      // head travel since the preload (negative: before it)
+  double x_mm, y_mm, z_mm;
+  double diameter_mm;
+  std::string contact;        // particle, plate, cylinder, head
+  double normal_force_N;
+  double critical_force_N;
+};
+
+struct RunResult {
+  std::string experiment_id;
+  ModelParameters parameters;
+  RunOptions options;
+  std::size_t n_particles = 0;
+  double porosity = 0.0;
+  double deposition_friction = 0.0;
+  bool packing_from_cache = false;
+  double packing_wall_s = 0.0;
+  CompressionOutcome compression;
+  std::vector<FractureRecord> fractures;
+  std::size_t n_fractured = 0;
+  double bg_percent = 0.0;
+  std::vector<double> sieves_mm;
+  std::vector<double> retained_before_percent, retained_after_percent;  // pan first
+  double wall_s = 0.0;                    // loading only
+  double particle_steps_per_s = 0.0;
+  int threads = 1;
+
+  nlohmann::ordered_json summary_json() const;
+};
+
+SpecimenSpec specimen_for(const Experiment& experiment, const ModelParameters& parameters, std::uint64_t packing_seed);
+
+// Hooks for the command line; both optional.
+struct SimulationHooks {
+  ProgressSink message;
+  CompressionProgress progress;
+  SnapshotSink snapshot;
+};
+
+RunResult simulate(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options,
+                   const SimulationHooks& hooks = {});
+
+}  // namespace ugm
