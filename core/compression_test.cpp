@@ -13,10 +13,11 @@ namespace {
 
 constexpr int speed_update_interval = 200;
 constexpr double max_speed_change = 0.1;
-constexpr int stability_check_interval = 500;
-constexpr double runaway_speed_m_per_s = 5.0;  // no particle in a quasi-static test gets near this
+constexpr int stability_check_interval = 10;
 
-void check_stability(const DemSystem& system) {
+}  // namespace
+
+std::optional<std::string> diagnose_instability(const DemSystem& system) {
   const Particles& p = system.particles();
   const Mould& mould = system.mould();
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -24,20 +25,25 @@ void check_stability(const DemSystem& system) {
     const double rho = std::hypot(p.x[i], p.y[i]);
     std::string cause;
     if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + speed)) cause = "position or velocity is not finite";
-    else if (speed > runaway_speed_m_per_s) cause = "speed " + std::to_string(speed) + " m/s";
     else if (rho > mould.inner_radius_m + p.radius[i] || p.z[i] < -p.radius[i] ||
              (mould.head_present && p.z[i] > mould.head_z_m + p.radius[i]))
       cause = "left the mould";
+    else if (speed > runaway_speed_m_per_s) cause = "speed " + std::to_string(speed) + " m/s";
     if (cause.empty()) continue;
     std::ostringstream message;
     message << "unstable at step " << system.steps() << " (t = " << system.time_s() << " s): particle " << i
             << " (d = " << 2e3 * p.radius[i] << " mm at z = " << 1e3 * p.z[i] << " mm): " << cause
             << "; likely cause: time step too large for the contact stiffness (lower the time-step safety factor) "
                "or a head speed far from quasi-static";
-    throw SimulationFailure(message.str());
+    return message.str();
   }
+  return std::nullopt;
 }
 
+namespace {
+void check_stability(const DemSystem& system) {
+  if (auto problem = diagnose_instability(system)) throw SimulationFailure(*problem);
+}
 }  // namespace
 
 CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, const SnapshotSink& snapshot,

@@ -61,6 +61,14 @@ struct SimulationFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Fracture releases stored energy and can kick a particle to a few m/s for a moment; a run with a
+// particle at this speed has gone unstable.
+inline constexpr double runaway_speed_m_per_s = 50.0;
+
+// The first particle (by index) that is not finite, outside the mould or running away, as a
+// message naming the step, the particle and the likely cause; nothing when all is well.
+std::optional<std::string> diagnose_instability(const DemSystem& system);
+
 // Snapshot hook: called at the preload, every quarter of Pmax, at the peak and at the end.
 using SnapshotSink = std::function<void(const std::string& stage, const DemSystem& system, double compression_m)>;
 // Progress hook: fraction done (by force, then unloading), and a line of state.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gsl/gsl_integration.h>
 
@@ -33,14 +34,21 @@ double slice_area(double z, void* params) {
 double sphere_volume_inside_cylinder(double sphere_radius, double centre_distance, double cylinder_radius) {
   if (centre_distance + sphere_radius <= cylinder_radius) return 4.0 / 3.0 * M_PI * std::pow(sphere_radius, 3);
   if (centre_distance - sphere_radius >= cylinder_radius) return 0.0;
-  // Fixed-order Gauss-Legendre on the slices (GSL): deterministic and smooth enough here.
-  static constexpr std::size_t order = 48;
+  // Fixed-order Gauss-Legendre on the slices (GSL), split where the slice circle starts or stops
+  // crossing the cylinder (|a - d| and a + d): the lens area has kinks there.
+  static constexpr std::size_t order = 32;
   gsl_integration_glfixed_table* table = gsl_integration_glfixed_table_alloc(order);
   SliceParams params{sphere_radius, centre_distance, cylinder_radius};
   gsl_function f{&slice_area, &params};
-  const double volume = gsl_integration_glfixed(&f, -sphere_radius, sphere_radius, table);
+  std::vector<double> cuts = {0.0, sphere_radius};
+  for (double circle : {std::abs(cylinder_radius - centre_distance), cylinder_radius + centre_distance})
+    if (circle < sphere_radius) cuts.push_back(std::sqrt(sphere_radius * sphere_radius - circle * circle));
+  std::sort(cuts.begin(), cuts.end());
+  double half = 0.0;  // the slices are symmetric in z
+  for (std::size_t k = 1; k < cuts.size(); ++k)
+    if (cuts[k] > cuts[k - 1]) half += gsl_integration_glfixed(&f, cuts[k - 1], cuts[k], table);
   gsl_integration_glfixed_table_free(table);
-  return volume;
+  return 2.0 * half;
 }
 
 PorosityMeasurement measure_porosity(const Particles& p, double mould_radius_m, double radius_fraction) {
