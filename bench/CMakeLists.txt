@@ -1,2 +1,4 @@
 add_executable(bench_contact_laws bench_contact_laws.cpp)
 target_link_libraries(bench_contact_laws PRIVATE ugm_core)
+add_executable(bench_compression bench_compression.cpp)
+target_link_libraries(bench_compression PRIVATE ugm_core)

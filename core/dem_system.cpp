@@ -106,8 +106,10 @@ void DemSystem::rebuild_neighbours() {
     }
   }
   pairs_ = std::move(rebuilt);
+  pair_force_on_i_.assign(pairs_.size(), Eigen::Vector3d::Zero());
 
   const std::size_t n = particles_.size();
+  for (auto& forces : wall_normal_force_) forces.assign(n, 0.0);
   incidence_start_.assign(n + 1, 0);
   for (const auto& pair : pairs_) ++incidence_start_[pair.i + 1], ++incidence_start_[pair.j + 1];
   for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
@@ -172,7 +174,8 @@ void DemSystem::compute_forces(double dt_s) {
   const std::size_t n = p.size();
   const long pair_count = static_cast<long>(pairs_.size());
 
-#pragma omp parallel for schedule(static)
+  int any_break = 0;
+#pragma omp parallel for schedule(static) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
     PairContact& c = pairs_[static_cast<std::size_t>(k)];
     const double dx = p.x[c.i] - p.x[c.j], dy = p.y[c.i] - p.y[c.j], dz = p.z[c.i] - p.z[c.j];
@@ -181,11 +184,13 @@ void DemSystem::compute_forces(double dt_s) {
     c.breaks_i = c.breaks_j = false;
     if (distance_sq >= reach * reach) {
       // Open: deleted with its history (MODEL.md §3); the record stays as a candidate.
-      c.max_overlap_m = 0.0;
-      c.tangential_N.setZero();
-      c.tangential_stiffness = 0.0;
-      c.force_on_i.setZero();
-      c.normal_force_N = 0.0;
+      if (c.max_overlap_m != 0.0 || c.tangential_stiffness != 0.0 || c.normal_force_N != 0.0) {
+        c.max_overlap_m = 0.0;
+        c.tangential_N.setZero();
+        c.tangential_stiffness = 0.0;
+        c.normal_force_N = 0.0;
+        pair_force_on_i_[static_cast<std::size_t>(k)].setZero();
+      }
       continue;
     }
     const double distance = std::sqrt(distance_sq);
@@ -198,39 +203,45 @@ void DemSystem::compute_forces(double dt_s) {
                                                      relative_velocity * dt_s, c.law.kp_two_thirds(), nr.force_N);
     c.tangential_N = tr.history.force_N;
     c.tangential_stiffness = tr.history.stiffness_N_per_m;
-    c.force_on_i = nr.force_N * normal + c.tangential_N;
+    pair_force_on_i_[static_cast<std::size_t>(k)] = nr.force_N * normal + c.tangential_N;
     if (failure_) {
       // F_C of each particle at this contact's R0 (eq. 15); under deposition softening the
       // comparison is made at the real force (there is no failure during deposition anyway).
       const double threshold = c.radius_factor * law_scale_;
       c.breaks_i = p.may_fracture[c.i] && nr.force_N >= p.strength_factor[c.i] * threshold;
       c.breaks_j = p.may_fracture[c.j] && nr.force_N >= p.strength_factor[c.j] * threshold;
+      any_break |= c.breaks_i | c.breaks_j;
     }
   }
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) reduction(| : any_break)
   for (long li = 0; li < static_cast<long>(n); ++li) {
     const std::uint32_t i = static_cast<std::uint32_t>(li);
     Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
     for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
       const std::int64_t e = incidence_[k];
       if (e > 0)
-        force += pairs_[static_cast<std::size_t>(e - 1)].force_on_i;
+        force += pair_force_on_i_[static_cast<std::size_t>(e - 1)];
       else
-        force -= pairs_[static_cast<std::size_t>(-e - 1)].force_on_i;
+        force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
     }
-    for (int wall = 0; wall < wall_count; ++wall) wall_contact(i, wall, dt_s, force);
+    for (int wall = 0; wall < wall_count; ++wall) {
+      wall_contact(i, wall, dt_s, force);
+      any_break |= walls_[wall][i].breaks;
+      wall_normal_force_[wall][i] = walls_[wall][i].normal_force_N;
+    }
     p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
   }
+  fracture_candidates_ = any_break != 0;
 
   // Observables in particle order: the same sum whatever the thread count.
   WallForces sums;
   for (std::size_t i = 0; i < n; ++i) {
-    sums.plate_N += walls_[0][i].normal_force_N;
-    sums.cylinder_radial_N += walls_[1][i].normal_force_N;
-    sums.head_N += walls_[2][i].normal_force_N;
-    sums.head_contacts += walls_[2][i].normal_force_N > 0.0;
+    sums.plate_N += wall_normal_force_[0][i];
+    sums.cylinder_radial_N += wall_normal_force_[1][i];
+    sums.head_N += wall_normal_force_[2][i];
+    sums.head_contacts += wall_normal_force_[2][i] > 0.0;
   }
   wall_forces_ = sums;
 }
@@ -245,7 +256,8 @@ void DemSystem::refresh_laws_of(std::uint32_t particle) {
 }
 
 void DemSystem::apply_fractures() {
-  if (!failure_) return;
+  // The scan below reads every contact record; a step without a candidate skips it.
+  if (!failure_ || !fracture_candidates_) return;
   Particles& p = particles_;
   std::vector<std::uint32_t> changed;
   auto fracture = [&](std::uint32_t i, ContactKind kind, std::uint32_t partner, double force, double critical) {

@@ -110,7 +110,6 @@ class DemSystem {
     double max_overlap_m = 0.0;
     Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
     double tangential_stiffness = 0.0;
-    Eigen::Vector3d force_on_i = Eigen::Vector3d::Zero();
     double normal_force_N = 0.0;
     bool breaks_i = false, breaks_j = false;
   };
@@ -142,6 +141,10 @@ class DemSystem {
   const Weakening* weakening_ = nullptr;
 
   std::vector<PairContact> pairs_;
+  // Kept apart from the records: the consolidation gathers these for every particle, every step,
+  // and a compact array keeps that gather in cache.
+  std::vector<Eigen::Vector3d> pair_force_on_i_;
+  std::array<std::vector<double>, wall_count> wall_normal_force_;  // per particle, for the sums
   std::vector<std::uint32_t> incidence_start_;   // CSR: pairs touching each particle
   std::vector<std::int64_t> incidence_;          // pair index + 1, negated when the particle is j
   std::vector<NormalLaw> wall_laws_;
@@ -150,6 +153,7 @@ class DemSystem {
   std::vector<double> x_at_build_, y_at_build_, z_at_build_;
 
   WallForces wall_forces_;
+  bool fracture_candidates_ = false;
   std::vector<FractureEvent> fractures_;
   double time_s_ = 0.0;
   std::uint64_t steps_ = 0;
