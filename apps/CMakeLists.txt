@@ -3,5 +3,7 @@ add_executable(ugmcalib
   command_gradation.cpp
   command_laws.cpp
   command_simulate.cpp
+  run_outputs.cpp
+  command_report.cpp
   gnuplot_figure.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -12,8 +12,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
-#include "apps/gnuplot_figure.hpp"
-#include "core/atomic_file.hpp"
+#include "apps/run_outputs.hpp"
 #include "core/simulation.hpp"
 #include "core/units.hpp"
 #include "core/vtk_snapshot.hpp"
@@ -34,32 +33,6 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
-std::string curve_csv(const RunResult& r) {
-  std::ostringstream s;
-  s << "compression_mm,force_kN,time_s,inertial_number,head_speed_mm_per_s,fractured,phase\n";
-  char line[200];
-  for (const auto& c : r.compression.curve) {
-    std::snprintf(line, sizeof line, "%.6f,%.6f,%.8f,%.4e,%.4f,%d,%s\n", units::m_to_mm(c.compression_m),
-                  units::N_to_kN(c.force_N), c.time_s, c.inertial_number, units::m_to_mm(c.head_speed_m_per_s),
-                  c.fractured, c.unloading ? "unloading" : "loading");
-    s << line;
-  }
-  return s.str();
-}
-
-std::string fractures_csv(const RunResult& r) {
-  std::ostringstream s;
-  s << "particle,time_s,compression_mm,x_mm,y_mm,z_mm,diameter_mm,contact,normal_force_N,critical_force_N\n";
-  char line[240];
-  for (const auto& f : r.fractures) {
-    std::snprintf(line, sizeof line, "%u,%.8f,%.6f,%.4f,%.4f,%.4f,%.4f,%s,%.3f,%.3f\n", f.particle, f.time_s,
-                  f.compression_mm, f.x_mm, f.y_mm, f.z_mm, f.diameter_mm, f.contact.c_str(), f.normal_force_N,
-                  f.critical_force_N);
-    s << line;
-  }
-  return s.str();
-}
-
 void run(SimulateOptions o) {
   const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
   o.parameters.validate();  // before any work
@@ -73,7 +46,11 @@ void run(SimulateOptions o) {
     hooks.message = [](const std::string& line) { std::cerr << line << "\n"; };
     hooks.progress = [start](double fraction, const std::string& state) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = fraction > 0.01 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+      if (fraction < 0.01) {
+        std::fprintf(stderr, "\r[%5.1f%%] %s, %.0f s, ETA --   ", 100.0 * fraction, state.c_str(), elapsed);
+        return;
+      }
+      const double eta = elapsed * (1.0 - fraction) / fraction;
       std::fprintf(stderr, "\r[%5.1f%%] %s, %.0f s, ETA %.0f s   ", 100.0 * fraction, state.c_str(), elapsed, eta);
     };
   }
@@ -90,20 +67,7 @@ void run(SimulateOptions o) {
   if (!o.quiet) std::cerr << "\n";
 
   const nlohmann::ordered_json summary = result.summary_json();
-  if (!o.out.empty()) {
-    write_file_atomically(out_dir / "curve.csv", curve_csv(result));
-    write_file_atomically(out_dir / "fractures.csv", fractures_csv(result));
-    write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
-    try {
-      draw({"curve", curve_csv(result),
-            "set title '" + experiment.id + ": P_z(u_z), Bg " + std::to_string(result.bg_percent).substr(0, 5) +
-                " %' noenhanced\nset xlabel 'compression u_z (mm)'\nset ylabel 'head force P_z (kN)'\n"
-                "plot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'\n"},
-           out_dir);
-    } catch (const std::exception& error) {
-      std::cerr << "warning: " << error.what() << "\n";
-    }
-  }
+  if (!o.out.empty()) write_run_outputs(out_dir, result);
   if (o.json) {
     std::cout << summary.dump() << "\n";
   } else {

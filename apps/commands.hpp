@@ -10,5 +10,6 @@ namespace ugm::apps {
 void add_gradation_command(CLI::App& app);
 void add_laws_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace ugm::apps

@@ -40,6 +40,7 @@ std::vector<CandidatePair> find_candidate_pairs(const Particles& p, double skin_
   for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 
   for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t first_of_i = pairs.size();
     const long ci = cell_of[i];
     const long cx = ci % dims[0], cy = (ci / dims[0]) % dims[1], cz = ci / (dims[0] * dims[1]);
     for (long dz = -1; dz <= 1; ++dz) {
@@ -63,9 +64,10 @@ std::vector<CandidatePair> find_candidate_pairs(const Particles& p, double skin_
         }
       }
     }
+    // Pairs come out grouped by i already; ordering each group by j completes the (i, j) order.
+    std::sort(pairs.begin() + static_cast<long>(first_of_i), pairs.end(),
+              [](const CandidatePair& a, const CandidatePair& b) { return a.j < b.j; });
   }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const CandidatePair& a, const CandidatePair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   return pairs;
 }
 

@@ -14,6 +14,7 @@ namespace {
 constexpr int speed_update_interval = 200;
 constexpr double max_speed_change = 0.1;
 constexpr int stability_check_interval = 10;
+constexpr double approach_end_fraction = 0.5;  // of the preload: where the approach speed ends
 
 }  // namespace
 
@@ -63,6 +64,13 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
   mould.head_present = true;
   mould.head_z_m = top + head_gap_m;
   double speed = spec.fixed_speed_m_per_s.value_or(spec.approach_speed_m_per_s);
+  bool touched = false;       // P_z has reached half the preload: speed control is on
+  double sigma_floor = 0.0;   // sigma_mean then: the control never asks for less
+  auto controlled_speed = [&](double sigma_mean, double height) {
+    // eq. 21 solved for the head speed at the target inertial number.
+    return std::min(spec.max_speed_m_per_s,
+                    spec.target_inertial_number * height * std::sqrt(sigma_mean / spec.density_kg_m3) / d_max);
+  };
   mould.head_velocity_m_per_s = -speed;
   const double area = M_PI * mould.inner_radius_m * mould.inner_radius_m;
 
@@ -82,6 +90,21 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
     const double force = system.wall_forces().head_N;
     if (k % stability_check_interval == 0) check_stability(system);
 
+    const double height = mould.head_z_m;
+    const double sigma_z = force / area;
+    const double sigma_lateral = system.wall_forces().cylinder_radial_N / (2.0 * M_PI * mould.inner_radius_m * height);
+    const double sigma_mean = (sigma_z + 2.0 * sigma_lateral) / 3.0;
+    if (sigma_mean > 0.0) inertial_number = speed / height * d_max * std::sqrt(spec.density_kg_m3 / sigma_mean);  // eq. 21
+
+    if (!preloaded && !touched && force >= approach_end_fraction * spec.preload_N) {
+      // From here on the speed follows the stress; jump straight to it instead of easing down.
+      touched = true;
+      sigma_floor = sigma_mean;
+      if (!spec.fixed_speed_m_per_s) {
+        speed = controlled_speed(sigma_mean, height);
+        mould.head_velocity_m_per_s = -speed;
+      }
+    }
     if (!preloaded && force >= spec.preload_N) {
       preloaded = true;
       out.preload_head_z_m = mould.head_z_m;
@@ -90,26 +113,24 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
       next_record = spec.record_every_m;
       if (snapshot) snapshot("preload", system, 0.0);
     }
+    if (touched && !spec.fixed_speed_m_per_s && k % speed_update_interval == 0) {
+      const double wanted = controlled_speed(std::max(sigma_mean, sigma_floor), height);
+      speed = std::clamp(wanted, speed * (1 - max_speed_change), speed * (1 + max_speed_change));
+      mould.head_velocity_m_per_s = unloading ? speed : -speed;
+    }
     if (!preloaded) {
-      if (system.time_s() > 0 && (top - mould.head_z_m) > spec.max_travel_m)
+      if (progress && k % 2000 == 0) {
+        char line[160];
+        std::snprintf(line, sizeof line, "approach: head %.3f mm below the top, P %.3f kN", 1e3 * (top - mould.head_z_m),
+                      force / 1e3);
+        progress(0.0, line);
+      }
+      if ((top - mould.head_z_m) > spec.max_travel_m)
         throw SimulationFailure("the head travelled " + std::to_string(1e3 * (top - mould.head_z_m)) +
                                 " mm without reaching the preload: the specimen does not carry load");
       continue;
     }
-
-    const double height = mould.head_z_m;
-    const double sigma_z = force / area;
-    const double sigma_lateral = system.wall_forces().cylinder_radial_N / (2.0 * M_PI * mould.inner_radius_m * height);
-    const double sigma_mean = (sigma_z + 2.0 * sigma_lateral) / 3.0;
-    if (sigma_mean > 0.0) inertial_number = speed / height * d_max * std::sqrt(spec.density_kg_m3 / sigma_mean);  // eq. 21
     if (!unloading) out.max_inertial_number = std::max(out.max_inertial_number, inertial_number);
-
-    if (!spec.fixed_speed_m_per_s && k % speed_update_interval == 0 && sigma_mean > 0.0) {
-      const double wanted = std::min(spec.max_speed_m_per_s, spec.target_inertial_number * height *
-                                                                 std::sqrt(sigma_mean / spec.density_kg_m3) / d_max);
-      speed = std::clamp(wanted, speed * (1 - max_speed_change), speed * (1 + max_speed_change));
-      mould.head_velocity_m_per_s = unloading ? speed : -speed;
-    }
 
     const double travel = compression();
     if (!unloading) {

@@ -19,13 +19,17 @@ namespace {
 
 constexpr double deposition_softening = 1e-4;
 constexpr double deposition_damping = 0.3;
+constexpr double stiffening_damping = 0.7;
+// Porosity rises with mu_dep by about this much per unit mu_dep (single size and dense alike): the
+// first step of the search, before two depositions bracket the target.
+constexpr double porosity_per_friction = 0.17;
 constexpr double settled_speed_m_per_s = 1e-3;   // RMS speed below this: at rest
 constexpr double insertion_gap_m = 0.2e-3;       // clearance between spheres and to walls at insertion
 constexpr double insertion_solid_fraction = 0.35;
 constexpr double max_deposition_time_s = 3.0;
 constexpr double deposition_friction_max = 0.7;
 // Each stiffening stage only has to take up the overlaps of the softer one: a few thousand steps.
-constexpr std::uint64_t stiffening_step_limit = 4000;
+constexpr std::uint64_t stiffening_step_limit = 2500;
 
 double sphere_volume(double d) { return M_PI / 6.0 * d * d * d; }
 
@@ -151,6 +155,9 @@ Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, 
   std::uint64_t steps = relax(system, material, fall_time, max_deposition_time_s, progress);
   // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
   // full stiffness at once.
+  // Each stage releases the energy of the softer stage's overlaps: settle it with the static
+  // damping PFC uses (0.7).
+  system.set_local_damping(stiffening_damping);
   for (double scale : {1e-3, 1e-2, 1e-1, 1.0}) {
     system.set_law_scale(scale);
     steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
@@ -237,15 +244,17 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
   if (!done) {
     if (p.porosity < spec.target_porosity) lo_mu = first, lo_phi = p.porosity;
     else hi_mu = first, hi_phi = p.porosity;
-    // Reach the other side of the target.
-    if (std::isnan(lo_phi)) {
-      Packing q = attempt(0.0);
+    // Step towards the target with the typical slope, overshooting a little so that the two
+    // depositions bracket it; widen to the end of the range if they still do not.
+    for (double overshoot : {1.3, 100.0}) {
+      if (done || (!std::isnan(lo_phi) && !std::isnan(hi_phi))) break;
+      const double step = overshoot * (spec.target_porosity - p.porosity) / porosity_per_friction;
+      const double mu = std::clamp(first + step, 0.0, deposition_friction_max);
+      Packing q = attempt(mu);
       done = consider(q);
-      lo_mu = 0.0, lo_phi = q.porosity;
-    } else {
-      Packing q = attempt(deposition_friction_max);
-      done = consider(q);
-      hi_mu = deposition_friction_max, hi_phi = q.porosity;
+      if (q.porosity < spec.target_porosity) lo_mu = mu, lo_phi = q.porosity;
+      else hi_mu = mu, hi_phi = q.porosity;
+      if (mu == 0.0 || mu == deposition_friction_max) break;
     }
   }
   const bool bracketed = !done && lo_phi <= spec.target_porosity && hi_phi >= spec.target_porosity;

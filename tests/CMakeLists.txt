@@ -11,7 +11,8 @@ add_executable(ugm_unit_tests
   test_model_registry.cpp
   test_dem_physics.cpp
   test_simulation.cpp
-  test_time_step_seeds.cpp)
+  test_time_step_seeds.cpp
+  test_cell_grid.cpp)
 target_link_libraries(ugm_unit_tests PRIVATE ugm_core Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
