@@ -97,7 +97,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
   cmd->add_option("--strength-seed", o->run.strength_seed, "seed of the particle strengths")->capture_default_str();
   cmd->add_option("--speed-mm-per-s", o->speed_mm_per_s,
-                  "fixed head speed; default: controlled so the inertial number stays near 2.5e-4")
+                  "fixed head speed; default: controlled so the inertial number stays near 4e-4")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
   cmd->add_option("--threads", o->run.threads, "OpenMP threads (0: all)")->capture_default_str();

@@ -15,27 +15,19 @@
 #include <string>
 #include <thread>
 
+#include "bench/machine_info.hpp"
 #include "core/build_version.hpp"
 #include "core/dem_system.hpp"
 #include "core/packing_store.hpp"
 #include "core/seeded_random.hpp"
 #include "core/time_step.hpp"
 
-namespace {
-std::string cpu_model() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : "../shared/peers/data/D_settled_particles.csv";
   const long steps = argc > 2 ? std::atol(argv[2]) : 2000;
   const ugm::Packing packing = ugm::read_packing_csv(file);
-  std::printf("machine: %s, %u hardware threads; build %s\n", cpu_model().c_str(), std::thread::hardware_concurrency(),
+  std::printf("machine: %s, %u hardware threads; build %s\n", ugm::bench::cpu_model().c_str(), std::thread::hardware_concurrency(),
               ugm::build_version());
   std::printf("packing: %s, %zu particles\n", file.c_str(), packing.radius_m.size());
 

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/machine_info.hpp"
 #include "core/build_version.hpp"
 #include "core/contact_pair.hpp"
 #include "core/normal_law.hpp"
@@ -15,15 +16,6 @@
 #include "core/tangential_law.hpp"
 #include "core/weibull_failure.hpp"
 
-namespace {
-std::string cpu_model() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-}  // namespace
 
 int main() {
   const ugm::ElasticSolid granite{45e9, 0.15};
@@ -61,7 +53,7 @@ int main() {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double evaluations = double(contacts) * sweeps;
-  std::printf("machine: %s, %u hardware threads\n", cpu_model().c_str(), std::thread::hardware_concurrency());
+  std::printf("machine: %s, %u hardware threads\n", ugm::bench::cpu_model().c_str(), std::thread::hardware_concurrency());
   std::printf("build: %s\n", ugm::build_version());
   std::printf("normal+tangential contact evaluations: %.0f in %.3f s = %.1f ns each (%.3g per s, one thread)\n",
               evaluations, seconds, 1e9 * seconds / evaluations, evaluations / seconds);

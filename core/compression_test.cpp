@@ -113,7 +113,7 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
       next_record = spec.record_every_m;
       if (snapshot) snapshot("preload", system, 0.0);
     }
-    if (touched && !spec.fixed_speed_m_per_s && k % speed_update_interval == 0) {
+    if (touched && !unloading && !spec.fixed_speed_m_per_s && k % speed_update_interval == 0) {
       const double wanted = controlled_speed(std::max(sigma_mean, sigma_floor), height);
       speed = std::clamp(wanted, speed * (1 - max_speed_change), speed * (1 + max_speed_change));
       mould.head_velocity_m_per_s = unloading ? speed : -speed;

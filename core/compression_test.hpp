@@ -5,10 +5,12 @@
 //
 // Head speed (decision, issue 3): after the preload it is controlled by the inertial number,
 // v = I_target H sqrt(sigma_mean / rho) / d_max (eq. 21 solved for the strain rate), with
-// I_target = 2.5e-4, a quarter of the quasi-static limit 1e-3; the speed is updated every 200 steps
+// I_target = 4e-4, 0.4 of the quasi-static limit 1e-3 (the control lags the stress by up to ~1.5x,
+// so the largest I stays below the limit); the speed is updated every 200 steps
 // and changes by at most 10 % per update. The approach runs at 100 mm/s (a rigid head meeting a
 // resting particle at that speed exerts a few N) until P_z reaches half the preload; there the
-// controlled speed takes over at once, with sigma_mean of that moment as its floor. A fixed speed
+// controlled speed takes over at once, with sigma_mean of that moment as its floor. Unloading runs
+// at the speed of the peak (it would only slow down as the stress falls). A fixed speed
 // may be given instead (--speed-mm-per-s).
 
 #include <cstdint>
@@ -26,7 +28,7 @@ struct LoadingSpec {
   double pmax_N = 35e3;
   double density_kg_m3 = 2650.0;
   std::optional<double> fixed_speed_m_per_s;   // none: controlled by the inertial number
-  double target_inertial_number = 2.5e-4;
+  double target_inertial_number = 4e-4;
   double approach_speed_m_per_s = 0.1;         // until P_z reaches half the preload
   double max_speed_m_per_s = 0.2;
   double record_every_m = 0.05e-3;             // P_z(u_z) at least every 0.05 mm of head travel

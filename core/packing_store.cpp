@@ -90,6 +90,27 @@ nlohmann::json specimen_spec_json(const SpecimenSpec& spec) {
 
 std::string packing_key(const SpecimenSpec& spec) { return sha256_hex(specimen_spec_json(spec).dump()).substr(0, 24); }
 
+namespace {
+
+// The one way a packing comes out of the cache, fresh or not: positions from the CSV, the rest from
+// the JSON beside it.
+Packing load_stored(const std::filesystem::path& csv, const std::filesystem::path& meta) {
+  std::ifstream in(meta);
+  if (!in) throw std::runtime_error("cannot read packing metadata '" + meta.string() + "'");
+  const nlohmann::json m = nlohmann::json::parse(in);
+  Packing packing = read_packing_csv(csv);
+  packing.porosity = m.at("porosity");
+  packing.top_m = m.at("top_m");
+  packing.deposition_friction = m.at("deposition_friction");
+  packing.attempts = m.at("attempts");
+  packing.steps = m.at("steps");
+  packing.wall_s = m.at("wall_s");
+  packing.generator_version = m.at("generator");
+  return packing;
+}
+
+}  // namespace
+
 CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem::path& cache_dir,
                              const std::string& family, const ProgressSink& progress) {
   namespace fs = std::filesystem;
@@ -98,19 +119,8 @@ CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem:
   const fs::path folder = cache_dir / "packings";
   const fs::path csv = folder / (key + ".csv");
   const fs::path meta = folder / (key + ".json");
-  if (fs::exists(csv) && fs::exists(meta)) {
-    std::ifstream in(meta);
-    const nlohmann::json m = nlohmann::json::parse(in);
-    Packing packing = read_packing_csv(csv);
-    packing.porosity = m.at("porosity");
-    packing.top_m = m.at("top_m");
-    packing.deposition_friction = m.at("deposition_friction");
-    packing.attempts = m.at("attempts");
-    packing.steps = m.at("steps");
-    packing.wall_s = m.at("wall_s");
-    packing.generator_version = m.at("generator");
-    return {packing, true, csv};
-  }
+  if (fs::exists(csv) && fs::exists(meta)) return {load_stored(csv, meta), true, csv};
+
   fs::create_directories(folder);
   const fs::path hint = folder / ("family-" + sha256_hex(family).substr(0, 16) + ".json");
   if (spec.first_deposition_friction < 0.0 && fs::exists(hint)) {
@@ -128,13 +138,10 @@ CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem:
                             {"wall_s", made.wall_s},
                             {"n_particles", made.radius_m.size()},
                             {"spec", specimen_spec_json(spec_in)}};
+  // Metadata last: a packing without it is not in the cache, so an interrupted write is redone.
   write_file_atomically(meta, m.dump(2) + "\n");
   write_file_atomically(hint, nlohmann::json{{"deposition_friction", made.deposition_friction}}.dump() + "\n");
-  Packing reread = read_packing_csv(csv);
-  reread.porosity = made.porosity, reread.top_m = made.top_m, reread.deposition_friction = made.deposition_friction;
-  reread.attempts = made.attempts, reread.steps = made.steps, reread.wall_s = made.wall_s;
-  reread.generator_version = made.generator_version;
-  return {reread, false, csv};
+  return {load_stored(csv, meta), false, csv};
 }
 
 }  // namespace ugm

@@ -156,7 +156,7 @@ nlohmann::ordered_json RunResult::summary_json() const {
   j["time_step_s"] = compression.time_step_s;
   j["time_step_safety_factor"] = compression.time_step_safety;
   j["critical_time_step_s"] = compression.critical_time_step_s;
-  j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number (target 2.5e-4)";
+  j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number (target 4e-4)";
   j["wall_s"] = wall_s;
   j["packing_wall_s"] = packing_from_cache ? 0.0 : packing_wall_s;
   j["particle_steps_per_s"] = particle_steps_per_s;
