@@ -20,9 +20,15 @@ namespace {
 constexpr double deposition_softening = 1e-4;
 constexpr double deposition_damping = 0.3;
 constexpr double stiffening_damping = 0.7;
-// Porosity rises with mu_dep by about this much per unit mu_dep (single size and dense alike): the
-// first step of the search, before two depositions bracket the target.
-constexpr double porosity_per_friction = 0.17;
+// How porosity within 0.9 R answered mu_dep on this project's specimens (packing seed 1, 2026-12):
+// equal 13 mm spheres 0.4884 at mu_dep 0.265, slope 0.17 per unit mu_dep; the 2-16 mm Fuller
+// specimen 0.4402 at 0.408, slope 0.27. The search starts from the line through that point (a
+// first guess only: it still brackets and tunes until the target is met).
+struct DepositionResponse {
+  double friction, porosity, slope;
+};
+constexpr DepositionResponse equal_spheres_response{0.265, 0.4884, 0.17};
+constexpr DepositionResponse graded_response{0.408, 0.4402, 0.27};
 constexpr double settled_speed_m_per_s = 1e-3;   // RMS speed below this: at rest
 constexpr double insertion_gap_m = 0.2e-3;       // clearance between spheres and to walls at insertion
 constexpr double insertion_solid_fraction = 0.35;
@@ -238,7 +244,13 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
 
   double lo_mu = 0.0, hi_mu = deposition_friction_max;
   double lo_phi = NAN, hi_phi = NAN;
-  const double first = spec.first_deposition_friction >= 0.0 ? spec.first_deposition_friction : 0.15;
+  const DepositionResponse response =
+      std::holds_alternative<EqualSpheres>(spec.sizes) ? equal_spheres_response : graded_response;
+  const double porosity_per_friction = response.slope;
+  const double first = spec.first_deposition_friction >= 0.0
+                           ? spec.first_deposition_friction
+                           : std::clamp(response.friction + (spec.target_porosity - response.porosity) / response.slope,
+                                        0.0, deposition_friction_max);
   Packing p = attempt(first);
   bool done = consider(p);
   if (!done) {
