@@ -63,7 +63,7 @@ void run(const ReportOptions& o) {
     RunResult r = simulate(experiment, ModelParameters{}, o.run, hooks);
     std::cerr << "\n";
     write_run_outputs(out / ("simulate_" + id), r);
-    specimen_height_mm[id] = units::m_to_mm(r.compression.specimen_height_at_preload_m);
+    specimen_height_mm[id] = units::m_to_mm(r.compression.preload_head_z_m);
     results.emplace(id, std::move(r));
   }
 

@@ -108,7 +108,6 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
     if (!preloaded && force >= spec.preload_N) {
       preloaded = true;
       out.preload_head_z_m = mould.head_z_m;
-      out.specimen_height_at_preload_m = mould.head_z_m;
       record();
       next_record = spec.record_every_m;
       if (snapshot) snapshot("preload", system, 0.0);
@@ -166,7 +165,9 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
       }
     }
     if (progress && k % 2000 == 0) {
-      const double fraction = unloading ? 0.9 + 0.1 * (1.0 - force / spec.pmax_N) : 0.9 * force / spec.pmax_N;
+      // The curve is roughly parabolic (MODEL.md §10), so travel, and time, go as sqrt(P / Pmax).
+      const double fraction = unloading ? 0.9 + 0.1 * (1.0 - force / spec.pmax_N)
+                                        : 0.9 * std::sqrt(std::max(0.0, force / spec.pmax_N));
       char line[160];
       std::snprintf(line, sizeof line, "u %.3f mm, P %.2f kN, I %.2e, %zu fractured", 1e3 * travel, force / 1e3,
                     inertial_number, system.fractures().size());

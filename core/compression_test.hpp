@@ -56,8 +56,7 @@ struct CompressionOutcome {
   double time_step_safety = 0.0;
   double critical_time_step_s = 0.0;
   std::uint64_t steps = 0;
-  double preload_head_z_m = 0.0;
-  double specimen_height_at_preload_m = 0.0;
+  double preload_head_z_m = 0.0;  // = specimen height at the preload: the plate is at z = 0
 };
 
 // Thrown when a run goes unstable: the message names the step, the particle and the likely cause.

@@ -160,8 +160,8 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
   contact.normal_force_N = n.force_N;
   const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
   const TangentialResponse t =
-      wall_tangential_.update({contact.tangential_N, contact.tangential_stiffness}, normal,
-                              relative_velocity * dt_s, law.kp_two_thirds(), n.force_N);
+      wall_tangential_.update_from_base({contact.tangential_N, contact.tangential_stiffness}, normal,
+                                        relative_velocity * dt_s, n.mindlin_base, n.force_N);
   contact.tangential_N = t.history.force_N;
   contact.tangential_stiffness = t.history.stiffness_N_per_m;
   contact.breaks = p.may_fracture[i] && failure_ &&
@@ -199,8 +199,8 @@ void DemSystem::compute_forces(double dt_s) {
     c.max_overlap_m = nr.history.max_overlap_m;
     c.normal_force_N = nr.force_N;
     const Eigen::Vector3d relative_velocity(p.vx[c.i] - p.vx[c.j], p.vy[c.i] - p.vy[c.j], p.vz[c.i] - p.vz[c.j]);
-    const TangentialResponse tr = tangential_.update({c.tangential_N, c.tangential_stiffness}, normal,
-                                                     relative_velocity * dt_s, c.law.kp_two_thirds(), nr.force_N);
+    const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
+                                                               relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
     c.tangential_N = tr.history.force_N;
     c.tangential_stiffness = tr.history.stiffness_N_per_m;
     pair_force_on_i_[static_cast<std::size_t>(k)] = nr.force_N * normal + c.tangential_N;
@@ -363,44 +363,6 @@ std::vector<DemSystem::PairForce> DemSystem::pair_forces() const {
   for (const auto& c : pairs_)
     if (c.normal_force_N > 0.0) out.push_back({c.i, c.j, c.normal_force_N});
   return out;
-}
-
-void DemSystem::remove_particles(const std::vector<bool>& remove) {
-  if (remove.size() != particles_.size()) throw std::invalid_argument("remove_particles: size mismatch");
-  std::vector<std::int64_t> new_index(particles_.size(), -1);
-  Particles kept;
-  std::array<std::vector<WallContact>, wall_count> kept_walls;
-  std::vector<NormalLaw> kept_laws;
-  std::vector<double> kept_factor;
-  for (std::size_t i = 0, k = 0; i < particles_.size(); ++i) {
-    if (remove[i]) continue;
-    new_index[i] = static_cast<std::int64_t>(k++);
-    const Particles& p = particles_;
-    kept.add(p.x[i], p.y[i], p.z[i], p.radius[i], p.mass[i], p.initial_modulus[i]);
-    kept.vx.back() = p.vx[i], kept.vy.back() = p.vy[i], kept.vz.back() = p.vz[i];
-    kept.youngs_modulus.back() = p.youngs_modulus[i];
-    kept.strength_factor.back() = p.strength_factor[i];
-    kept.fractured.back() = p.fractured[i];
-    kept.may_fracture.back() = p.may_fracture[i];
-    kept.fracture_count.back() = p.fracture_count[i];
-    for (int wall = 0; wall < wall_count; ++wall) kept_walls[wall].push_back(walls_[wall][i]);
-    kept_laws.push_back(wall_laws_[i]);
-    kept_factor.push_back(wall_radius_factor_[i]);
-  }
-  std::vector<PairContact> kept_pairs;
-  for (const auto& c : pairs_) {
-    if (new_index[c.i] < 0 || new_index[c.j] < 0) continue;
-    PairContact moved = c;
-    moved.i = static_cast<std::uint32_t>(new_index[c.i]);
-    moved.j = static_cast<std::uint32_t>(new_index[c.j]);
-    kept_pairs.push_back(moved);
-  }
-  particles_ = std::move(kept);
-  walls_ = std::move(kept_walls);
-  wall_laws_ = std::move(kept_laws);
-  wall_radius_factor_ = std::move(kept_factor);
-  pairs_ = std::move(kept_pairs);  // still sorted: the renumbering keeps order
-  rebuild_neighbours();
 }
 
 }  // namespace ugm

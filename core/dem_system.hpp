@@ -75,7 +75,6 @@ class DemSystem {
   void step(double dt_s);
 
   const Particles& particles() const { return particles_; }
-  Particles& particles_mutable() { return particles_; }  // for setup only; histories are kept
   Mould& mould() { return mould_; }
   const Mould& mould() const { return mould_; }
   const MaterialParameters& material() const { return material_; }
@@ -98,9 +97,6 @@ class DemSystem {
     double normal_force_N;
   };
   std::vector<PairForce> pair_forces() const;
-
-  // Drop particles (e.g. those above the fill line after deposition); histories of the rest stay.
-  void remove_particles(const std::vector<bool>& remove);
 
  private:
   struct PairContact {

@@ -55,18 +55,32 @@ double NormalLaw::permanent_overlap(double max_overlap_m) const {
 }
 
 NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory history) const {
-  if (overlap_m <= 0.0) return {0.0, 0.0, NormalHistory{}, true};
+  if (overlap_m <= 0.0) return {0.0, 0.0, NormalHistory{}, true, 0.0};
+  auto off_hertz = [this](double force) { return kp_two_thirds_ * std::cbrt(force); };
   if (overlap_m >= history.max_overlap_m) {
-    return {loading_force(overlap_m), loading_stiffness(overlap_m), NormalHistory{overlap_m}, true};
+    const NormalHistory reached{overlap_m};
+    if (overlap_m <= asperity_overlap_m_) {
+      const double force = asperity_slope_N_per_m_ * overlap_m;  // eq. 4
+      return {force, asperity_slope_N_per_m_, reached, true, off_hertz(force)};
+    }
+    if (overlap_m <= plastic_overlap_m_) {
+      const double depth = overlap_m - hertz_offset_m_;
+      const double root = std::sqrt(depth);
+      return {kp_ * depth * root, 1.5 * kp_ * root, reached, true, kp_ * root};  // eq. 6
+    }
+    const double force = plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
+    return {force, plastic_slope_N_per_m_, reached, true, off_hertz(force)};
   }
   const double permanent = permanent_overlap(history.max_overlap_m);
   if (permanent <= 0.0) {
     // Only inside the asperity regime: the contact is reversible and follows the loading line.
-    return {loading_force(overlap_m), loading_stiffness(overlap_m), history, true};
+    const double force = loading_force(overlap_m);
+    return {force, loading_stiffness(overlap_m), history, true, off_hertz(force)};
   }
-  if (overlap_m <= permanent) return {0.0, 0.0, history, false};
+  if (overlap_m <= permanent) return {0.0, 0.0, history, false, 0.0};
   const double depth = overlap_m - permanent;
-  return {kp_ * pow_three_halves(depth), 1.5 * kp_ * std::sqrt(depth), history, false};
+  const double root = std::sqrt(depth);
+  return {kp_ * depth * root, 1.5 * kp_ * root, history, false, kp_ * root};
 }
 
 double NormalLaw::elastic_energy_J(double overlap_m, NormalHistory history) const {

@@ -26,6 +26,9 @@ struct NormalResponse {
   double stiffness_N_per_m;    // dF_N/dh on the branch in use (for the time step and diagnostics)
   NormalHistory history;       // history after this evaluation
   bool on_loading_curve;       // false on the unloading/reloading branch
+  // kp^(2/3) F_N^(1/3), the factor of Mindlin's ks (eq. 13). On a Hertzian branch F = kp d^1.5, so
+  // it is kp sqrt(d), which the stiffness already needs: the hot loop saves a cube root there.
+  double mindlin_base;
 };
 
 class NormalLaw {

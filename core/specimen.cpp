@@ -133,10 +133,6 @@ std::uint64_t relax(DemSystem& system, const MaterialParameters& material, doubl
   return steps;
 }
 
-struct Attempt {
-  Packing packing;
-};
-
 Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, const std::vector<double>& x0,
                 const std::vector<double>& y0, const std::vector<double>& z0, double deposition_friction,
                 const ProgressSink& progress) {

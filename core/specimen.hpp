@@ -30,7 +30,7 @@ struct SpecimenSpec {
   double solid_mass_kg;
   double density_kg_m3 = 2650.0;
   double mould_radius_m = 0.05;
-  double target_porosity;              // within 0.9 R
+  double target_porosity = 0.0;        // within 0.9 R (required: prepare_packing refuses 0)
   double porosity_tolerance = 0.0075;  // half the issue's +-0.015 acceptance; porosity(mu_dep) is noisy
   std::uint64_t packing_seed = 1;
   double reference_modulus_Pa = 45e9;  // the packing is made at this E; runs at other E relax on loading

@@ -23,6 +23,14 @@ TangentialResponse TangentialLaw::update(const TangentialHistory& previous,
                                          const Eigen::Vector3d& unit_normal,
                                          const Eigen::Vector3d& displacement_increment_m, double kp_two_thirds,
                                          double normal_force_N) const {
+  const double base = normal_force_N > 0.0 ? kp_two_thirds * std::cbrt(normal_force_N) : 0.0;
+  return update_from_base(previous, unit_normal, displacement_increment_m, base, normal_force_N);
+}
+
+TangentialResponse TangentialLaw::update_from_base(const TangentialHistory& previous,
+                                                   const Eigen::Vector3d& unit_normal,
+                                                   const Eigen::Vector3d& displacement_increment_m,
+                                                   double mindlin_base, double normal_force_N) const {
   // The contact plane turns with the particles: bring the stored force into the current plane,
   // keeping its magnitude (a rotation, not a projection that would shrink it).
   Eigen::Vector3d force = previous.force_N;
@@ -31,7 +39,7 @@ TangentialResponse TangentialLaw::update(const TangentialHistory& previous,
   const double in_plane_magnitude = force.norm();
   if (in_plane_magnitude > 0.0) force *= stored_magnitude / in_plane_magnitude;
 
-  const double ks = stiffness(kp_two_thirds, normal_force_N);
+  const double ks = normal_force_N > 0.0 ? mindlin_factor_ * mindlin_base : 0.0;
   // Agnolin & Roux (2007): a softening spring keeps its stored displacement, not its force, so the
   // force falls with ks and unloading releases energy instead of creating it.
   if (ks < previous.stiffness_N_per_m) force *= ks / previous.stiffness_N_per_m;

@@ -34,6 +34,10 @@ class TangentialLaw {
   TangentialResponse update(const TangentialHistory& previous, const Eigen::Vector3d& unit_normal,
                             const Eigen::Vector3d& displacement_increment_m, double kp_two_thirds,
                             double normal_force_N) const;
+  // The same step given kp^(2/3) F_N^(1/3) directly (NormalResponse::mindlin_base).
+  TangentialResponse update_from_base(const TangentialHistory& previous, const Eigen::Vector3d& unit_normal,
+                                      const Eigen::Vector3d& displacement_increment_m, double mindlin_base,
+                                      double normal_force_N) const;
 
  private:
   double mindlin_factor_;  // 2(1-v)/(2-v) * 1.5

@@ -182,3 +182,16 @@ TEST_CASE("softening the modulus takes effect on an unloading contact at once", 
   CHECK(weakened.evaluate(h, history).force_N < intact.evaluate(h, history).force_N);
   CHECK(weakened.evaluate(h, history).force_N <= weakened.loading_force(h));
 }
+
+TEST_CASE("the Mindlin factor handed to the tangential law is kp^(2/3) F^(1/3) on every branch", "[normal][tangential]") {
+  const NormalLaw law = particle_pair(6.5e-3, 6.5e-3);
+  const double hs = law.asperity_overlap_m(), hL = law.plastic_overlap_m();
+  for (double h : {0.5 * hs, 0.5 * (hs + hL), 3.0 * hL}) {
+    const auto loading = law.evaluate(h, NormalHistory{});
+    CHECK(loading.mindlin_base == Approx(std::cbrt(law.kp() * law.kp() * loading.force_N)).epsilon(1e-12));
+    const auto unloading = law.evaluate(0.9 * h, NormalHistory{h});
+    if (unloading.force_N > 0.0)
+      CHECK(unloading.mindlin_base == Approx(std::cbrt(law.kp() * law.kp() * unloading.force_N)).epsilon(1e-12));
+  }
+  CHECK(law.evaluate(-1e-6, NormalHistory{}).mindlin_base == 0.0);
+}
