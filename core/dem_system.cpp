@@ -64,25 +64,22 @@ void DemSystem::enable_failure(const WeibullFailure& failure, const Weakening& w
   for (auto& pair : pairs_) pair.radius_factor = failure.radius_factor(pair.law.effective_radius_m());
 }
 
-void DemSystem::set_law_scale(double scale, Forget forget) {
+void DemSystem::set_law_scale(double scale) {
   if (!(scale > 0.0 && scale <= 1.0)) throw std::invalid_argument("set_law_scale: scale must lie in (0, 1]");
   law_scale_ = scale;
   for (auto& pair : pairs_) pair.law = pair_law(pair.i, pair.j);
   for (std::uint32_t i = 0; i < particles_.size(); ++i) wall_laws_[i] = wall_law(i);
-  forget_contact_histories(forget);
+  forget_contact_histories();
 }
 
-void DemSystem::forget_contact_histories(Forget forget) {
-  const bool all = forget == Forget::all_histories;
+void DemSystem::forget_contact_histories() {
   for (auto& pair : pairs_) {
     pair.max_overlap_m = 0.0;
-    if (all) pair.tangential_N.setZero(), pair.tangential_stiffness = 0.0;
+    pair.tangential_N.setZero();
+    pair.tangential_stiffness = 0.0;
   }
   for (auto& wall : walls_)
-    for (auto& contact : wall) {
-      contact.max_overlap_m = 0.0;
-      if (all) contact.tangential_N.setZero(), contact.tangential_stiffness = 0.0;
-    }
+    for (auto& contact : wall) contact = WallContact{};
 }
 
 void DemSystem::set_friction(double particle_friction, double wall_friction) {

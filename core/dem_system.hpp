@@ -64,12 +64,10 @@ class DemSystem {
 
   // Deposition softening: every contact law becomes F(h) -> s F(h) (E and Fs scaled together, so
   // hs, h1 and hL stay put); s = 1 is the real law.
-  // Changing the scale also forgets the contacts' normal histories (h_max): overlaps reached under a
-  // softer law are not plastic deformation, and must not become it under the real one. The
-  // tangential springs are kept unless asked, so a gradual stiffening keeps its friction.
-  enum class Forget { normal_histories, all_histories };
-  void set_law_scale(double scale, Forget forget = Forget::all_histories);
-  void forget_contact_histories(Forget forget = Forget::all_histories);
+  // Changing the scale also forgets every contact's history: overlaps reached under a softer law are
+  // not plastic deformation, and must not become it under the real one.
+  void set_law_scale(double scale);
+  void forget_contact_histories();
   double law_scale() const { return law_scale_; }
   void set_friction(double particle_friction, double wall_friction);
   void set_local_damping(double zeta) { material_.local_damping = zeta; }

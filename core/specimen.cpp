@@ -36,8 +36,6 @@ constexpr double max_deposition_time_s = 3.0;
 constexpr double deposition_friction_max = 0.7;
 // Each stiffening stage only has to take up the overlaps of the softer one: a few thousand steps.
 constexpr std::uint64_t stiffening_step_limit = 2500;
-constexpr int stiffening_stages = 80;             // x1.12 in stiffness per stage, 1e-4 to 1
-constexpr int steps_per_stiffening_stage = 100;
 
 double sphere_volume(double d) { return M_PI / 6.0 * d * d * d; }
 
@@ -157,17 +155,15 @@ Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, 
   const double column_top = *std::max_element(z0.begin(), z0.end());
   const double fall_time = std::sqrt(2.0 * column_top / material.gravity_m_per_s2);
   std::uint64_t steps = relax(system, material, fall_time, max_deposition_time_s, progress);
-  // Stiffen gradually, in small geometric stages, so the overlaps of the soft packing shrink
-  // quasi-statically instead of kicking the packing (decade jumps left the dense specimen at 2 cm/s
-  // rms). Each stage forgets h_max but keeps the friction springs; static damping (0.7) as in PFC.
+  // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
+  // full stiffness at once.
+  // Each stage releases the energy of the softer stage's overlaps: settle it with the static
+  // damping PFC uses (0.7).
   system.set_local_damping(stiffening_damping);
-  for (int stage = 1; stage <= stiffening_stages; ++stage) {
-    const double scale = deposition_softening * std::pow(1.0 / deposition_softening, double(stage) / stiffening_stages);
-    system.set_law_scale(scale, DemSystem::Forget::normal_histories);
-    const double dt = stable_time_step(system.particles(), material, 0.35, scale).time_step_s;
-    for (int k = 0; k < steps_per_stiffening_stage; ++k, ++steps) system.step(dt);
+  for (double scale : {1e-3, 1e-2, 1e-1, 1.0}) {
+    system.set_law_scale(scale);
+    steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
   }
-  steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
   material.friction = spec.friction;
   material.wall_friction = spec.wall_friction;
   system.set_friction(spec.friction, spec.wall_friction);
@@ -178,11 +174,6 @@ Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, 
   for (int pass = 0; pass < 2; ++pass) {
     system.forget_contact_histories();
     steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
-  }
-  if (progress) {
-    char line[120];
-    std::snprintf(line, sizeof line, "  handed over at rms speed %.3g m/s", rms_speed(system.particles()));
-    progress(line);
   }
 
   const Particles& p = system.particles();

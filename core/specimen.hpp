@@ -6,8 +6,8 @@
 // dense). Decision (MODEL.md §7): deposit with a lower friction mu_dep, tuned by bracketing and
 // interpolation until the porosity within 0.9 R lands on the target, then restore mu and relax.
 // Deposition uses softened contacts (F -> s F with s = 1e-3, so the step is 31.6x larger), a
-// larger local damping (0.3), and stiffens gradually to the real law before the final relaxation,
-// as ../shared/peers/lammps/in.D_prep does in six stages.
+// larger local damping (0.3), and stiffens in decades to the real law before the final relaxation,
+// as ../shared/peers/lammps/in.D_prep does.
 
 #include <cstdint>
 #include <functional>
