@@ -21,6 +21,18 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 }  // namespace
 
+// An open wall contact loses its history (MODEL.md §3). Most particles touch no wall in most steps:
+// write the record only when there is something to clear, so the idle ones cost a read.
+void DemSystem::clear_wall_contact(WallContact& contact) {
+  if (contact.max_overlap_m != 0.0 || contact.normal_force_N != 0.0 || contact.tangential_stiffness != 0.0 ||
+      contact.breaks)
+    contact = WallContact{};
+}
+
+namespace {
+
+}  // namespace
+
 DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
     : particles_(std::move(particles)),
       material_(material),
@@ -138,7 +150,7 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
     const double rho_sq = p.x[i] * p.x[i] + p.y[i] * p.y[i];
     const double clear = mould_.inner_radius_m - r;
     if (clear > 0.0 && rho_sq < clear * clear) {  // the usual case: nowhere near the mould
-      walls_[wall][i] = WallContact{};
+      clear_wall_contact(walls_[wall][i]);
       return;
     }
     const double rho = std::sqrt(rho_sq);
@@ -151,7 +163,7 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
   }
   WallContact& contact = walls_[wall][i];
   if (overlap <= 0.0) {
-    contact = WallContact{};
+    clear_wall_contact(contact);
     return;
   }
   const NormalLaw& law = wall_laws_[i];

@@ -125,6 +125,7 @@ class DemSystem {
   void apply_fractures();
   void refresh_laws_of(std::uint32_t particle);
   void wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum);
+  static void clear_wall_contact(WallContact& contact);
 
   Particles particles_;
   MaterialParameters material_;
