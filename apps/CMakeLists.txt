@@ -5,5 +5,8 @@ add_executable(ugmcalib
   command_simulate.cpp
   run_outputs.cpp
   command_report.cpp
-  gnuplot_figure.cpp)
+  gnuplot_figure.cpp
+  model_options.cpp
+  command_synth.cpp
+  command_experiments.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

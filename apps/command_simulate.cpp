@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
 #include "apps/run_outputs.hpp"
 #include "core/simulation.hpp"
 #include "core/units.hpp"
@@ -44,15 +45,7 @@ void run(SimulateOptions o) {
   const auto start = std::chrono::steady_clock::now();
   if (!o.quiet) {
     hooks.message = [](const std::string& line) { std::cerr << line << "\n"; };
-    hooks.progress = [start](double fraction, const std::string& state) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (fraction < 0.01) {
-        std::fprintf(stderr, "\r[%5.1f%%] %s, %.0f s, ETA --   ", 100.0 * fraction, state.c_str(), elapsed);
-        return;
-      }
-      const double eta = elapsed * (1.0 - fraction) / fraction;
-      std::fprintf(stderr, "\r[%5.1f%%] %s, %.0f s, ETA %.0f s   ", 100.0 * fraction, state.c_str(), elapsed, eta);
-    };
+    hooks.progress = progress_printer(start);
   }
   if (o.vtk) {
     if (o.out.empty()) throw std::invalid_argument("--vtk needs --out DIR for the snapshot files");
@@ -87,17 +80,12 @@ void add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one confined compression test of an experiment");
   cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a path to an experiment folder")->required();
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
-  cmd->add_option("--E-GPa", o->parameters.E_GPa, "particle Young's modulus")->capture_default_str();
-  cmd->add_option("--sigma-w-MPa", o->parameters.sigma_w_MPa, "Weibull stress")->capture_default_str();
-  cmd->add_option("--cw", o->parameters.cw, "stiffness reduction after fracture, 0 < cw <= 1")->capture_default_str();
-  cmd->add_option("--m", o->parameters.m, "Weibull modulus")->capture_default_str();
-  cmd->add_option("--mu", o->parameters.mu, "particle-particle friction")->capture_default_str();
-  cmd->add_option("--mu-wall", o->parameters.mu_wall, "particle-wall friction")->capture_default_str();
-  cmd->add_option("--nu", o->parameters.nu, "Poisson ratio")->capture_default_str();
+  add_model_parameter_options(*cmd, o->parameters);
   cmd->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
   cmd->add_option("--strength-seed", o->run.strength_seed, "seed of the particle strengths")->capture_default_str();
   cmd->add_option("--speed-mm-per-s", o->speed_mm_per_s,
-                  "fixed head speed; default: controlled so the inertial number stays near 4e-4")
+                  "fixed head speed; default: controlled so the inertial number stays near " +
+                      std::to_string(ugm::default_target_inertial_number))
       ->check(CLI::PositiveNumber);
   cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
   cmd->add_option("--threads", o->run.threads, "OpenMP threads (0: all)")->capture_default_str();

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   ugm::apps::add_laws_command(app);
   ugm::apps::add_simulate_command(app);
   ugm::apps::add_report_command(app);
+  ugm::apps::add_experiments_command(app);
+  ugm::apps::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,5 +1,6 @@
-# Calibration layer: objectives, optimisation, run database, scatter, diagnosis. It depends on core
-# only. Its first sources arrive with the run database and fit issues; until then it is an interface
-# target so apps already link through it and the dependency direction is fixed.
-add_library(ugm_calib INTERFACE)
-target_link_libraries(ugm_calib INTERFACE ugm_core)
+# Calibration layer: measured data bands, synthetic laboratory, objectives, optimisation, run
+# database, scatter, diagnosis. It depends on core only (DEVELOPERS.md layout).
+add_library(ugm_calib
+  measured_band.cpp
+  synthetic_lab.cpp)
+target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl)

@@ -15,6 +15,10 @@ constexpr int speed_update_interval = 200;
 constexpr double max_speed_change = 0.1;
 constexpr int stability_check_interval = 10;
 constexpr double approach_end_fraction = 0.5;  // of the preload: where the approach speed ends
+// Between half the preload and the preload the quasi-static limit does not apply yet (the curve
+// starts at the preload), so the target inertial number starts at this multiple of I_target and
+// falls linearly to I_target at the preload, where the speed is cut to the controlled one at once.
+constexpr double seating_target_multiple = 4.0;
 
 }  // namespace
 
@@ -66,10 +70,15 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
   double speed = spec.fixed_speed_m_per_s.value_or(spec.approach_speed_m_per_s);
   bool touched = false;       // P_z has reached half the preload: speed control is on
   double sigma_floor = 0.0;   // sigma_mean then: the control never asks for less
-  auto controlled_speed = [&](double sigma_mean, double height) {
+  auto target_inertial_number = [&](double force) {
+    if (force >= spec.preload_N) return spec.target_inertial_number;
+    const double to_preload = std::clamp((spec.preload_N - force) / ((1.0 - approach_end_fraction) * spec.preload_N), 0.0, 1.0);
+    return spec.target_inertial_number * (1.0 + (seating_target_multiple - 1.0) * to_preload);
+  };
+  auto controlled_speed = [&](double sigma_mean, double height, double force) {
     // eq. 21 solved for the head speed at the target inertial number.
     return std::min(spec.max_speed_m_per_s,
-                    spec.target_inertial_number * height * std::sqrt(sigma_mean / spec.density_kg_m3) / d_max);
+                    target_inertial_number(force) * height * std::sqrt(sigma_mean / spec.density_kg_m3) / d_max);
   };
   mould.head_velocity_m_per_s = -speed;
   const double area = M_PI * mould.inner_radius_m * mould.inner_radius_m;
@@ -101,19 +110,24 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
       touched = true;
       sigma_floor = sigma_mean;
       if (!spec.fixed_speed_m_per_s) {
-        speed = controlled_speed(sigma_mean, height);
+        speed = controlled_speed(sigma_mean, height, force);
         mould.head_velocity_m_per_s = -speed;
       }
     }
     if (!preloaded && force >= spec.preload_N) {
       preloaded = true;
       out.preload_head_z_m = mould.head_z_m;
+      if (!spec.fixed_speed_m_per_s) {  // the seating boost ends here, at once
+        speed = std::min(speed, controlled_speed(std::max(sigma_mean, sigma_floor), height, spec.preload_N));
+        mould.head_velocity_m_per_s = -speed;
+        if (sigma_mean > 0.0) inertial_number = speed / height * d_max * std::sqrt(spec.density_kg_m3 / sigma_mean);
+      }
       record();
       next_record = spec.record_every_m;
       if (snapshot) snapshot("preload", system, 0.0);
     }
     if (touched && !unloading && !spec.fixed_speed_m_per_s && k % speed_update_interval == 0) {
-      const double wanted = controlled_speed(std::max(sigma_mean, sigma_floor), height);
+      const double wanted = controlled_speed(std::max(sigma_mean, sigma_floor), height, preloaded ? spec.preload_N : force);
       speed = std::clamp(wanted, speed * (1 - max_speed_change), speed * (1 + max_speed_change));
       mould.head_velocity_m_per_s = unloading ? speed : -speed;
     }

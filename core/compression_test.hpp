@@ -5,7 +5,7 @@
 //
 // Head speed (decision, issue 3): after the preload it is controlled by the inertial number,
 // v = I_target H sqrt(sigma_mean / rho) / d_max (eq. 21 solved for the strain rate), with
-// I_target = 4e-4, 0.4 of the quasi-static limit 1e-3 (the control lags the stress by up to ~1.5x,
+// I_target = 5.5e-4, 0.55 of the quasi-static limit 1e-3 (the control lags the stress, and the stress of one step fluctuates, by up to ~1.5x,
 // so the largest I stays below the limit); the speed is updated every 200 steps
 // and changes by at most 10 % per update. The approach runs at 100 mm/s (a rigid head meeting a
 // resting particle at that speed exerts a few N) until P_z reaches half the preload; there the
@@ -23,12 +23,14 @@
 
 namespace ugm {
 
+inline constexpr double default_target_inertial_number = 5.5e-4;
+
 struct LoadingSpec {
   double preload_N = 1e3;
   double pmax_N = 35e3;
   double density_kg_m3 = 2650.0;
   std::optional<double> fixed_speed_m_per_s;   // none: controlled by the inertial number
-  double target_inertial_number = 4e-4;
+  double target_inertial_number = default_target_inertial_number;
   double approach_speed_m_per_s = 0.1;         // until P_z reaches half the preload
   double max_speed_m_per_s = 0.2;
   double record_every_m = 0.05e-3;             // P_z(u_z) at least every 0.05 mm of head travel

@@ -1,8 +1,9 @@
 #pragma once
 // An experiment as ../shared/DATA.md defines it: the test to simulate (specimen, mould, gradation,
 // loading) and, when measured, its repetitions. This is the one reader of experiment.json; the
-// simulator, the calibration and the reports all take this type. (The data issue extends it with
-// the curves, the compliance correction and the checks of every DATA.md rule.)
+// simulator, the calibration and the reports all take this type: nobody else parses these files.
+// Loading checks every rule of DATA.md (see load_experiment) and applies the machine-compliance
+// correction to piston curves, so a loaded repetition holds the specimen's own compression.
 
 #include <filesystem>
 #include <optional>
@@ -19,11 +20,27 @@ struct DemRepresentation {
   std::optional<double> target_porosity;  // optional field of ours: porosity the DEM packing aims at
 };
 
+enum class DisplacementKind { piston, compression };
+
 struct Repetition {
   std::string id;
   std::optional<double> specimen_mass_g;
   std::optional<double> initial_porosity;
-  nlohmann::json raw;                     // every field as given, for the data layer
+  // The measured curve after the compliance correction u = u_piston - P C_m (DATA.md), from the
+  // preload on; empty when the repetition has only a Bg.
+  std::filesystem::path curve_file;
+  DisplacementKind displacement_kind = DisplacementKind::compression;
+  std::vector<double> compression_m;
+  std::vector<double> force_N;
+  // Sieve masses in grams, in the order of Experiment::sieves_mm (empty when only bg_percent is given).
+  std::vector<double> sieve_before_g, sieve_after_g;
+  double pan_before_g = 0.0, pan_after_g = 0.0;
+  std::optional<double> bg_percent;       // from the sieve masses (eq. 19), else the given bg_percent
+  nlohmann::json raw;                     // every field as given (unknown ones are kept, not used)
+
+  bool has_curve() const { return !force_N.empty(); }
+  double peak_force_N() const;
+  double compression_at_peak_m() const;   // where the force is largest, after the compliance correction
 };
 
 struct Experiment {
@@ -51,11 +68,15 @@ struct Experiment {
   // The porosity the DEM specimen is prepared to: specimen.dem.target_porosity, else the mean of the
   // repetitions' initial_porosity, else the paper's DEM values (0.49 equal spheres, 0.44 graded).
   double target_porosity() const;
+  bool has_measurements() const { return !repetitions.empty(); }
 };
 
 // Reads `experiment.json` from a folder, or `experiments/<id>/experiment.json` under `root` when
-// `id_or_path` names no folder. Errors name the file, the JSON field, the value and what was
-// expected (std::invalid_argument).
+// `id_or_path` names no folder, with the repetitions' curve files. Errors name the file, the JSON
+// field or CSV line, the value and what was expected (std::invalid_argument). Beyond the types and
+// ranges of each field it checks: passing percentages do not decrease; sieve mass arrays have one
+// entry per sieve and sum (with the pan) to the repetition's specimen mass within 1 %; the
+// displacement kind is "piston" or "compression"; curve files stay inside the experiment's folder.
 Experiment load_experiment(const std::string& id_or_path, const std::filesystem::path& root = "experiments");
 
 }  // namespace ugm

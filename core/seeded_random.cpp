@@ -21,6 +21,8 @@ SeededRandom::~SeededRandom() = default;
 
 double SeededRandom::uniform_open() { return gsl_rng_uniform_pos(rng_.get()); }
 
+double SeededRandom::gaussian(double sigma) { return gsl_ran_gaussian(rng_.get(), sigma); }
+
 void SeededRandom::shuffle(std::vector<double>& values) {
   gsl_ran_shuffle(rng_.get(), values.data(), values.size(), sizeof(double));
 }

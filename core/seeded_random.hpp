@@ -20,6 +20,7 @@ class SeededRandom {
 
   std::uint64_t seed() const { return seed_; }
   double uniform_open();                         // (0, 1), gsl_rng_uniform_pos
+  double gaussian(double sigma);                 // N(0, sigma^2), gsl_ran_gaussian
   void shuffle(std::vector<double>& values);     // gsl_ran_shuffle
 
  private:

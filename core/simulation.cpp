@@ -41,6 +41,32 @@ nlohmann::ordered_json ModelParameters::to_json() const {
   return j;
 }
 
+ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object of model parameters");
+  ModelParameters p;
+  const std::pair<const char*, double*> numbers[] = {{"E_GPa", &p.E_GPa}, {"sigma_w_MPa", &p.sigma_w_MPa}, {"cw", &p.cw},
+                                                     {"m", &p.m},         {"mu", &p.mu},                   {"mu_wall", &p.mu_wall},
+                                                     {"nu", &p.nu}};
+  const std::pair<const char*, std::string*> names[] = {{"weakening", &p.weakening}, {"fragments", &p.fragments}};
+  for (const auto& [key, value] : j.items()) {
+    bool known = false;
+    for (const auto& [name, target] : numbers)
+      if (key == name) {
+        if (!value.is_number()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a number");
+        *target = value.get<double>(), known = true;
+      }
+    for (const auto& [name, target] : names)
+      if (key == name) {
+        if (!value.is_string()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a string");
+        *target = value.get<std::string>(), known = true;
+      }
+    if (!known)
+      throw std::invalid_argument(where + ": unknown model parameter '" + key +
+                                  "'; expected E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, weakening, fragments");
+  }
+  return p;
+}
+
 SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters, std::uint64_t packing_seed) {
   SpecimenSpec spec{EqualSpheres{units::mm_to_m(e.dem.diameter_mm)}, units::g_to_kg(e.mass_g)};
   if (e.dem.kind == DemRepresentation::Kind::gradation) {
@@ -108,6 +134,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   loading.density_kg_m3 = spec.density_kg_m3;
   if (options.speed_mm_per_s) loading.fixed_speed_m_per_s = units::mm_to_m(*options.speed_mm_per_s);
   loading.time_step_safety = options.time_step_safety;
+  loading.record_every_m = units::mm_to_m(options.record_every_mm);
 
   const auto start = std::chrono::steady_clock::now();
   result.compression = run_compression(system, loading, hooks.snapshot, hooks.progress);
@@ -156,7 +183,8 @@ nlohmann::ordered_json RunResult::summary_json() const {
   j["time_step_s"] = compression.time_step_s;
   j["time_step_safety_factor"] = compression.time_step_safety;
   j["critical_time_step_s"] = compression.critical_time_step_s;
-  j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number (target 4e-4)";
+  j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number";
+  if (!options.speed_mm_per_s) j["target_inertial_number"] = default_target_inertial_number;
   j["wall_s"] = wall_s;
   j["packing_wall_s"] = packing_from_cache ? 0.0 : packing_wall_s;
   j["particle_steps_per_s"] = particle_steps_per_s;

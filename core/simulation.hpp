@@ -31,6 +31,9 @@ struct ModelParameters {
   // Throws std::invalid_argument naming the parameter, its value and the range expected.
   void validate() const;
   nlohmann::ordered_json to_json() const;  // canonical: fixed key order, units in the names
+  // The inverse of to_json; keys absent keep their defaults, unknown keys and wrong types are
+  // refused with a message naming `where`, the key and the value. Not validated: call validate().
+  static ModelParameters from_json(const nlohmann::json& j, const std::string& where);
 };
 
 struct RunOptions {
@@ -38,6 +41,7 @@ struct RunOptions {
   std::uint64_t strength_seed = 1;
   std::optional<double> speed_mm_per_s;   // none: head speed controlled by the inertial number
   double time_step_safety = 0.35;
+  double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
   int threads = 0;                        // 0: OpenMP's default
 };

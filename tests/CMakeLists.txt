@@ -12,8 +12,10 @@ add_executable(ugm_unit_tests
   test_dem_physics.cpp
   test_simulation.cpp
   test_time_step_seeds.cpp
-  test_cell_grid.cpp)
-target_link_libraries(ugm_unit_tests PRIVATE ugm_core Catch2::Catch2)
+  test_cell_grid.cpp
+  test_experiment_data.cpp
+  test_synthetic_lab.cpp)
+target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
 catch_discover_tests(ugm_unit_tests)
@@ -46,3 +48,40 @@ add_test(NAME cli.simulate_rejects_unknown_experiment COMMAND ${expect} 1 "unkno
 add_test(NAME cli.simulate_mini_json
   COMMAND ${expect} 0 "\"n_particles\":[0-9]+.*\"bg_percent\".*\"particle_steps_per_s\""
           ${cli} simulate --experiment ${mini} --json --quiet --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_cache --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mini)
+
+# Every bad-input example of DATA.md: the message names the file, the field or line and the value,
+# the exit status is 1, and nothing is written (the --plot target stays absent).
+set(bad ${CMAKE_CURRENT_SOURCE_DIR}/experiments/bad)
+foreach(case_and_pattern
+    "missing_column|r1_curve.csv: line 1: header 'displacement_mm,load_kN' has no column 'force_kN'"
+    "non_numeric|r1_curve.csv: line 4: column 'force_kN': value '2.1x' is not a number"
+    "decreasing_displacement|r1_curve.csv: line 6: column 'displacement_mm': value 0.350 after 0.4"
+    "negative_force|r1_curve.csv: line 3: column 'force_kN': value -0.500; expected a force >= 0"
+    "sieve_lengths|experiment.json: field 'repetitions\\[0\\].sieve_after_g': 10 masses for 11 sieves"
+    "mass_sum|experiment.json: field 'repetitions\\[0\\].sieve_after_g': masses sum to 1350 g.*1450 g.*within 1 %"
+    "passing_decreases|experiment.json: field 'gradation.passing_percent\\[3\\]': value 40 after 60"
+    "displacement_kind|experiment.json: field 'repetitions\\[0\\].curve.displacement': value \"stroke\"; expected \"piston\" or \"compression\""
+    "path_escapes|experiment.json: field 'repetitions\\[0\\].curve.file': value \"../missing_column/r1_curve.csv\" leaves the experiment's folder")
+  string(FIND "${case_and_pattern}" "|" bar)
+  string(SUBSTRING "${case_and_pattern}" 0 ${bar} case)
+  math(EXPR rest "${bar} + 1")
+  string(SUBSTRING "${case_and_pattern}" ${rest} -1 pattern)
+  set(plot ${CMAKE_CURRENT_BINARY_DIR}/bad_input_plots/${case}.png)
+  add_test(NAME cli.experiments_rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${plot} ${expect} 1 "${bad}/${case}/${pattern}"
+            ${cli} experiments show ${bad}/${case} --plot ${plot})
+  add_test(NAME cli.synth_rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/${case} ${expect} 1 "${bad}/${case}/"
+            ${cli} synth --experiment ${bad}/${case} --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/${case} --quiet)
+endforeach()
+add_test(NAME cli.experiments_list COMMAND ${expect} 0 "single_35kN +equal 13 mm spheres +35.0 +3 +synthetic"
+         ${cli} experiments list --experiments-root ${PROJECT_SOURCE_DIR}/experiments)
+add_test(NAME cli.experiments_show_handmade_json
+  COMMAND ${expect} 0 "\"repetitions\": \\[.*\"id\": \"r1\".*\"bg_percent\": 4.27.*\"peak_force_kN\": 35.*\"max_compression_mm\""
+          ${cli} experiments show ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab --json)
+add_test(NAME cli.experiments_show_plot
+  COMMAND ${expect} 0 "plot: .*handmade_band.png"
+          ${cli} experiments show ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab --plot ${CMAKE_CURRENT_BINARY_DIR}/handmade_band.png)
+add_test(NAME cli.synth_rejects_bad_parameter
+  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw ${expect} 1 "cw = 0.*0 < cw <= 1"
+          ${cli} synth --experiment ${mini} --cw 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw --quiet)
