@@ -8,5 +8,6 @@ add_executable(ugmcalib
   gnuplot_figure.cpp
   model_options.cpp
   command_synth.cpp
-  command_experiments.cpp)
+  command_experiments.cpp
+  command_runs.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@
 #include "apps/commands.hpp"
 #include "apps/model_options.hpp"
 #include "apps/run_outputs.hpp"
+#include "calib/recorded_simulation.hpp"
 #include "core/simulation.hpp"
 #include "core/units.hpp"
 #include "core/vtk_snapshot.hpp"
@@ -32,6 +33,8 @@ struct SimulateOptions {
   bool vtk = false;
   bool json = false;
   bool quiet = false;
+  std::string db;
+  bool fresh = false;
 };
 
 void run(SimulateOptions o) {
@@ -56,10 +59,21 @@ void run(SimulateOptions o) {
   if (!o.quiet)
     std::cerr << "simulating " << experiment.id << " (packing seed " << o.run.packing_seed << ", strength seed "
               << o.run.strength_seed << ")\n";
-  const RunResult result = simulate(experiment, o.parameters, o.run, hooks);
-  if (!o.quiet) std::cerr << "\n";
+  RunDatabase db(default_run_database_path(o.db));
+  // Snapshots exist only while simulating: --vtk always simulates.
+  const RecordedRun recorded = simulate_recorded(db, experiment, o.parameters, o.run, hooks, o.fresh || o.vtk);
+  const RunResult& result = recorded.result;
+  if (!o.quiet) {
+    if (recorded.reused)
+      std::cerr << "reused run " << recorded.run_id << " from " << db.file().string()
+                << " (same experiment definition, parameters, seeds and physics; --fresh simulates again)\n";
+    else
+      std::cerr << "\nrecorded as run " << recorded.run_id << " in " << db.file().string() << "\n";
+  }
 
-  const nlohmann::ordered_json summary = result.summary_json();
+  nlohmann::ordered_json summary = result.summary_json();
+  summary["run_id"] = recorded.run_id;
+  summary["reused"] = recorded.reused;  // wall_s is then the recorded simulation's
   if (!o.out.empty()) write_run_outputs(out_dir, result);
   if (o.json) {
     std::cout << summary.dump() << "\n";
@@ -94,6 +108,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--vtk", o->vtk, "write ParaView snapshots (.vtp) at the preload, each quarter of Pmax, the peak and the end");
   cmd->add_flag("--json", o->json, "print the summary as one JSON object on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
+  cmd->add_flag("--fresh", o->fresh, "simulate even when the database holds the same run");
   cmd->callback([o] { run(*o); });
 }
 

@@ -13,5 +13,6 @@ void add_simulate_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_experiments_command(CLI::App& app);
+void add_runs_command(CLI::App& app);
 
 }  // namespace ugm::apps

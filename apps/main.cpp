@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   ugm::apps::add_report_command(app);
   ugm::apps::add_experiments_command(app);
   ugm::apps::add_synth_command(app);
+  ugm::apps::add_runs_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,6 +1,11 @@
-# Calibration layer: measured data bands, synthetic laboratory, objectives, optimisation, run
-# database, scatter, diagnosis. It depends on core only (DEVELOPERS.md layout).
+# Calibration layer: measured data bands, synthetic laboratory, run database, objectives,
+# optimisation, scatter, diagnosis. It depends on core only (DEVELOPERS.md layout).
+find_package(SQLite3 REQUIRED)
 add_library(ugm_calib
   measured_band.cpp
-  synthetic_lab.cpp)
-target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl)
+  synthetic_lab.cpp
+  sqlite_handle.cpp
+  run_database.cpp
+  recorded_simulation.cpp
+  run_queries.cpp)
+target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3)

@@ -8,7 +8,9 @@
 
 #include "core/fragment_model.hpp"
 #include "core/model_registry.hpp"
+#include "core/content_hash.hpp"
 #include "core/packing_store.hpp"
+#include "core/physics_version.hpp"
 #include "core/seeded_random.hpp"
 #include "core/sieve_analysis.hpp"
 #include "core/units.hpp"
@@ -65,6 +67,21 @@ ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::s
                                   "'; expected E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, weakening, fragments");
   }
   return p;
+}
+
+std::string simulation_key(const Experiment& e, const ModelParameters& parameters, const RunOptions& options) {
+  nlohmann::ordered_json j = {
+      {"physics_version", physics_version},
+      {"packing", packing_key(specimen_for(e, parameters, options.packing_seed))},
+      {"preload_kN", e.preload_kN},
+      {"pmax_kN", e.pmax_kN},
+      {"sieves_mm", e.sieves_mm},
+      {"parameters", parameters.to_json()},
+      {"strength_seed", options.strength_seed},
+      {"speed_mm_per_s", options.speed_mm_per_s ? nlohmann::ordered_json(*options.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
+      {"time_step_safety", options.time_step_safety},
+      {"record_every_mm", options.record_every_mm}};
+  return sha256_hex(j.dump());
 }
 
 SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters, std::uint64_t packing_seed) {

@@ -79,6 +79,12 @@ struct RunResult {
   nlohmann::ordered_json summary_json() const;
 };
 
+// The identity of a simulation: SHA-256 of everything its result depends on (the packing's key, the
+// loading, the sieves, the parameters, the strength seed, the run options that change results, the
+// physics version) and of nothing else (not the thread count, not the experiment's measurements).
+// Equal keys give bit-identical results; the run database reuses runs by it.
+std::string simulation_key(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options);
+
 SpecimenSpec specimen_for(const Experiment& experiment, const ModelParameters& parameters, std::uint64_t packing_seed);
 
 // Hooks for the command line; both optional.

@@ -14,7 +14,8 @@ add_executable(ugm_unit_tests
   test_time_step_seeds.cpp
   test_cell_grid.cpp
   test_experiment_data.cpp
-  test_synthetic_lab.cpp)
+  test_synthetic_lab.cpp
+  test_run_database.cpp)
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
@@ -85,3 +86,15 @@ add_test(NAME cli.experiments_show_plot
 add_test(NAME cli.synth_rejects_bad_parameter
   COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw ${expect} 1 "cw = 0.*0 < cw <= 1"
           ${cli} synth --experiment ${mini} --cw 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw --quiet)
+
+# The run database across processes: concurrent writers, a killed simulation, reuse timing.
+foreach(mode concurrent sigkill reuse)
+  add_test(NAME db.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/db_process_tests.sh ${mode} ${cli} ${mini}
+                                   ${CMAKE_CURRENT_BINARY_DIR}/db_${mode})
+endforeach()
+foreach(statement "DELETE FROM runs" "UPDATE runs SET cw = 1" "DROP TABLE runs" "ATTACH 'x.db' AS x" "SELECT 1; SELECT 2")
+  string(MAKE_C_IDENTIFIER "${statement}" name)
+  add_test(NAME cli.runs_sql_refuses_${name}
+    COMMAND ${expect} 1 "refused: only one read-only SELECT" ${cli} runs sql --db ${CMAKE_CURRENT_BINARY_DIR}/db_reuse/runs.sqlite "${statement}")
+  set_tests_properties(cli.runs_sql_refuses_${name} PROPERTIES DEPENDS db.reuse)
+endforeach()

@@ -1,0 +1,63 @@
+#pragma once
+// The run database: every simulation recorded in SQLite (the embedded default) with what is needed
+// to reproduce it, and the studies (calibrations, validations, scatter studies) linked to the runs
+// they used. Schema in calib/README.md; versioned by PRAGMA user_version with forward migrations.
+//
+// The promise: nothing recorded is lost or silently changed. A run row is inserted as `running`
+// before the simulation starts and turned into `done` together with all of its outputs in one
+// transaction, so a killed process leaves at most a `running` row (shown as interrupted when its
+// process is gone), never a `done` row with partial outputs. Rows are never updated after `done`
+// or `failed`, and never deleted by ugmcalib.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/sqlite_handle.hpp"
+#include "core/simulation.hpp"
+
+namespace ugm {
+
+inline constexpr int run_database_schema_version = 2;
+
+// --db, else $UGMCALIB_DB, else ugmcalib-runs.sqlite in the current directory.
+std::filesystem::path default_run_database_path(const std::string& given);
+
+class RunDatabase {
+ public:
+  // Opens (creating if absent) and migrates forward to the current schema. Refuses a file that is
+  // not an SQLite database and one whose schema is newer than this build knows, naming both.
+  explicit RunDatabase(const std::filesystem::path& file);
+  // For the migration test: a new database at an older schema version.
+  static void create_at_version(const std::filesystem::path& file, int version);
+  static int schema_version_of(const std::filesystem::path& file);
+
+  const std::filesystem::path& file() const { return file_; }
+  SqliteConnection& connection() { return db_; }
+
+  std::optional<std::int64_t> find_done(const std::string& simulation_key);
+  std::int64_t begin_run(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options,
+                         const std::string& simulation_key, int threads);
+  void finish_run(std::int64_t run_id, const RunResult& result);
+  void fail_run(std::int64_t run_id, const std::string& error);
+  RunResult load_result(std::int64_t run_id);
+
+  std::int64_t begin_study(const std::string& kind, const std::string& experiment_id, const nlohmann::json& arguments);
+  void link_study_run(std::int64_t study_id, std::int64_t run_id, const std::string& role);
+  void finish_study(std::int64_t study_id, const std::string& status, const nlohmann::json& result);
+
+ private:
+  std::filesystem::path file_;
+  SqliteConnection db_;
+};
+
+// The status a user should see: `running` rows whose process is gone (same host, pid not alive)
+// read `interrupted`.
+std::string effective_status(const std::string& status, const std::string& host, std::int64_t pid);
+std::string this_host();
+
+}  // namespace ugm

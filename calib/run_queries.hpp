@@ -1,0 +1,83 @@
+#pragma once
+// Questions asked of the run database: filtered listings, scatter over seeds per parameter set,
+// and read-only SQL. Every value a user gives reaches SQL as a bound parameter; column names come
+// from a fixed list, never from the user's text.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/run_database.hpp"
+
+namespace ugm {
+
+struct ParameterRange {
+  std::string name;  // one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu
+  double min, max;
+};
+
+// "E_GPa=40:50" or "cw=0.3" (a single value: min = max). Throws naming the text and what was expected.
+ParameterRange parse_parameter_range(const std::string& text);
+
+struct RunFilter {
+  std::optional<std::string> experiment;
+  std::optional<std::string> status;          // running, done, failed or interrupted
+  std::optional<std::int64_t> packing_seed, strength_seed;
+  std::optional<std::string> since, until;    // compared with started_at (ISO 8601 UTC, e.g. 2026-12-14)
+  std::vector<ParameterRange> parameters;
+  std::optional<std::int64_t> run_id;
+  std::int64_t limit = 50;
+};
+
+struct RunRow {
+  std::int64_t id = 0;
+  std::string experiment_id, status, started_at, finished_at, error, code_version, physics_version, host;
+  nlohmann::json parameters;
+  std::int64_t packing_seed = 0, strength_seed = 0, threads = 0;
+  std::optional<double> n_particles, porosity, bg_percent, n_fractured, peak_force_kN, compression_at_peak_mm,
+      max_inertial_number, wall_s, steps, time_step_s;
+  nlohmann::ordered_json to_json() const;
+};
+
+std::vector<RunRow> list_runs(RunDatabase& db, const RunFilter& filter);
+
+// The loading branch of a recorded curve: compression (m) and force (N).
+struct RecordedCurve {
+  std::vector<double> compression_m, force_N;
+  std::optional<double> force_at(double compression_m) const;
+};
+RecordedCurve recorded_curve(RunDatabase& db, std::int64_t run_id, bool loading_only = true);
+
+struct Spread {
+  std::size_t count = 0;
+  double mean = 0, stddev = 0, min = 0, max = 0;
+};
+Spread spread_of(const std::vector<double>& values);
+
+struct ScatterGroup {
+  std::string experiment_id;
+  nlohmann::json parameters;
+  std::size_t runs = 0;
+  std::vector<std::int64_t> packing_seeds, strength_seeds;
+  Spread bg_percent;
+  std::vector<double> at_compression_mm;
+  std::vector<Spread> force_kN;  // at each at_compression_mm (runs that reach it)
+  nlohmann::ordered_json to_json() const;
+};
+
+// `done` runs matching the filter, grouped by experiment and parameter set.
+std::vector<ScatterGroup> scatter_runs(RunDatabase& db, RunFilter filter, const std::vector<double>& at_compression_mm);
+
+struct QueryTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<nlohmann::json>> rows;
+};
+
+// One read-only SELECT on a read-only connection with an authorizer that refuses everything but
+// reading (so no ATTACH, PRAGMA or write of any kind), and no second statement.
+QueryTable read_only_query(const std::filesystem::path& file, const std::string& sql);
+
+}  // namespace ugm

@@ -1,0 +1,147 @@
+// The run database: schema migration and refusal, immutability of finished runs, reuse that is
+// bit-identical to simulating, filters that bind values, read-only SQL.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "calib/recorded_simulation.hpp"
+#include "calib/run_queries.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path fixtures = fs::path(UGM_TEST_SOURCE_DIR) / "experiments";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ugm_test_db_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+ugm::RunOptions mini_options(const fs::path& dir) {
+  ugm::RunOptions o;
+  o.cache_dir = dir / "cache";
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("an older database is migrated with its runs intact", "[db]") {
+  const fs::path dir = scratch("migrate");
+  const fs::path file = dir / "old.sqlite";
+  ugm::RunDatabase::create_at_version(file, 1);
+  REQUIRE(ugm::RunDatabase::schema_version_of(file) == 1);
+  const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
+  {
+    // A version-1 database holds runs but no studies yet; write one run the way version 1 did.
+    ugm::SqliteConnection old(file, ugm::SqliteConnection::Mode::read_write_create);
+    old.execute("INSERT INTO runs (simulation_key, experiment_id, experiment_files_sha256, weakening, fragments, parameters_json, "
+                "E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, packing_seed, strength_seed, options_json, physics_version, "
+                "code_version, host, pid, threads, status, started_at, bg_percent) VALUES ('k', 'mini_equal', 'h', "
+                "'stiffness-reduction', 'next-smaller-sieve', '{}', 45, 300, 0.3, 3.87, 0.7, 0.7, 0.15, 1, 1, '{}', 'p', 'c', "
+                "'host', 1, 1, 'done', '2026-01-01T00:00:00Z', 2.5)");
+  }
+  ugm::RunDatabase db(file);
+  CHECK(ugm::RunDatabase::schema_version_of(file) == ugm::run_database_schema_version);
+  ugm::Statement s = db.connection().prepare("SELECT bg_percent FROM runs WHERE simulation_key = 'k'");
+  REQUIRE(s.step());
+  CHECK(s.real(0) == 2.5);
+  // what version 2 added is there and works
+  const std::int64_t study = db.begin_study("calibration", "mini_equal", {{"seeds", 1}});
+  db.link_study_run(study, 1, "evaluation");
+  CHECK_THROWS_WITH(db.connection().execute("UPDATE runs SET bg_percent = 3 WHERE id = 1"), Catch::Contains("a finished run is never changed"));
+  CHECK_THROWS_WITH(db.connection().execute("DELETE FROM runs"), Catch::Contains("runs are never deleted"));
+}
+
+TEST_CASE("a newer database and a file that is not a database are refused clearly", "[db]") {
+  const fs::path dir = scratch("refuse");
+  const fs::path newer = dir / "newer.sqlite";
+  { ugm::RunDatabase db(newer); }
+  { ugm::SqliteConnection c(newer, ugm::SqliteConnection::Mode::read_write_create); c.execute("PRAGMA user_version = 99"); }
+  CHECK_THROWS_WITH(ugm::RunDatabase(newer), Catch::Contains("newer.sqlite") && Catch::Contains("schema version 99 is newer"));
+  const fs::path text = dir / "notes.txt";
+  std::ofstream(text) << "these are my lab notes, not a database\n";
+  CHECK_THROWS_WITH(ugm::RunDatabase(text), Catch::Contains("notes.txt") && Catch::Contains("not an SQLite database"));
+  CHECK_THROWS_WITH(ugm::read_only_query(text, "SELECT 1"), Catch::Contains("notes.txt") && Catch::Contains("not an SQLite database"));
+}
+
+TEST_CASE("a reused run is bit-identical to the simulated one", "[db][simulation]") {
+  const fs::path dir = scratch("reuse");
+  ugm::RunDatabase db(dir / "runs.sqlite");
+  const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
+  const ugm::ModelParameters p;
+  const ugm::RecordedRun first = ugm::simulate_recorded(db, mini, p, mini_options(dir));
+  const ugm::RecordedRun second = ugm::simulate_recorded(db, mini, p, mini_options(dir));
+  CHECK_FALSE(first.reused);
+  CHECK(second.reused);
+  CHECK(second.run_id == first.run_id);
+  CHECK(second.result.bg_percent == first.result.bg_percent);
+  CHECK(second.result.compression.peak_force_N == first.result.compression.peak_force_N);
+  REQUIRE(second.result.compression.curve.size() == first.result.compression.curve.size());
+  for (std::size_t k = 0; k < first.result.compression.curve.size(); ++k) {
+    CHECK(second.result.compression.curve[k].compression_m == first.result.compression.curve[k].compression_m);
+    CHECK(second.result.compression.curve[k].force_N == first.result.compression.curve[k].force_N);
+  }
+  CHECK(second.result.fractures.size() == first.result.fractures.size());
+  CHECK(second.result.retained_after_percent == first.result.retained_after_percent);
+  // A different seed or parameter is a different run.
+  ugm::RunOptions other_seed = mini_options(dir);
+  other_seed.strength_seed = 2;
+  CHECK_FALSE(ugm::simulate_recorded(db, mini, p, other_seed).reused);
+  // Thread count is not part of a run's identity (results are bit-identical for any count).
+  ugm::RunOptions two_threads = mini_options(dir);
+  two_threads.threads = 2;
+  CHECK(ugm::simulate_recorded(db, mini, p, two_threads).reused);
+}
+
+TEST_CASE("filters reach SQL only as bound values", "[db]") {
+  const fs::path dir = scratch("filters");
+  ugm::RunDatabase db(dir / "runs.sqlite");
+  const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
+  ugm::ModelParameters p;
+  ugm::simulate_recorded(db, mini, p, mini_options(dir));
+  p.cw = 0.5;
+  ugm::simulate_recorded(db, mini, p, mini_options(dir));
+
+  ugm::RunFilter hostile;
+  hostile.experiment = "x' OR '1'='1";
+  CHECK(ugm::list_runs(db, hostile).empty());
+  hostile.experiment = "mini_equal'; DROP TABLE runs; --";
+  CHECK(ugm::list_runs(db, hostile).empty());
+  CHECK(ugm::list_runs(db, {}).size() == 2);  // the table is still there
+
+  ugm::RunFilter by_cw;
+  by_cw.parameters.push_back(ugm::parse_parameter_range("cw=0.3"));
+  REQUIRE(ugm::list_runs(db, by_cw).size() == 1);
+  CHECK(ugm::list_runs(db, by_cw)[0].parameters["cw"] == 0.3);
+  by_cw.parameters = {ugm::parse_parameter_range("cw=0.2:0.6")};
+  CHECK(ugm::list_runs(db, by_cw).size() == 2);
+  CHECK_THROWS_WITH(ugm::parse_parameter_range("cw) OR (1=1"), Catch::Contains("unknown parameter"));
+  CHECK_THROWS_WITH(ugm::parse_parameter_range("cw=0.3 OR 1"), Catch::Contains("is not a number"));
+  CHECK_THROWS_WITH(ugm::parse_parameter_range("id=1"), Catch::Contains("unknown parameter 'id'"));
+
+  const auto groups = ugm::scatter_runs(db, {}, {0.5});
+  REQUIRE(groups.size() == 2);
+  CHECK(groups[0].runs == 1);
+  CHECK(groups[0].force_kN[0].count == 1);
+}
+
+TEST_CASE("runs sql refuses anything but one read-only SELECT", "[db]") {
+  const fs::path dir = scratch("sql");
+  const fs::path file = dir / "runs.sqlite";
+  { ugm::RunDatabase db(file); }
+  for (const std::string bad : {"DELETE FROM runs", "UPDATE runs SET cw = 1", "DROP TABLE runs", "ATTACH 'other.db' AS other",
+                                "SELECT 1; DELETE FROM runs", "INSERT INTO studies (kind) VALUES ('x')", "PRAGMA user_version = 7",
+                                "CREATE TABLE t (x)"})
+    CHECK_THROWS_WITH(ugm::read_only_query(file, bad), Catch::Contains("refused") || Catch::Contains("readonly") || Catch::Contains("read-only"));
+  CHECK_FALSE(fs::exists(dir / "other.db"));
+  const ugm::QueryTable t = ugm::read_only_query(file, "SELECT count(*) AS n FROM runs");
+  REQUIRE(t.rows.size() == 1);
+  CHECK(t.columns[0] == "n");
+  CHECK(t.rows[0][0] == 0);
+  CHECK(ugm::RunDatabase::schema_version_of(file) == ugm::run_database_schema_version);
+}
