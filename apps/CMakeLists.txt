@@ -9,5 +9,6 @@ add_executable(ugmcalib
   model_options.cpp
   command_synth.cpp
   command_experiments.cpp
-  command_runs.cpp)
+  command_runs.cpp
+  command_fit.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -14,6 +14,7 @@
 #include "apps/commands.hpp"
 #include "apps/model_options.hpp"
 #include "apps/run_outputs.hpp"
+#include "calib/calibration.hpp"
 #include "calib/recorded_simulation.hpp"
 #include "core/simulation.hpp"
 #include "core/units.hpp"
@@ -35,10 +36,12 @@ struct SimulateOptions {
   bool quiet = false;
   std::string db;
   bool fresh = false;
+  std::string params;
 };
 
 void run(SimulateOptions o) {
   const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  if (!o.params.empty()) o.parameters = parameters_from_fit_file(o.params);
   o.parameters.validate();  // before any work
   if (o.speed_mm_per_s > 0.0) o.run.speed_mm_per_s = o.speed_mm_per_s;
   const std::filesystem::path out_dir = o.out;
@@ -110,6 +113,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_flag("--fresh", o->fresh, "simulate even when the database holds the same run");
+  cmd->add_option("--params", o->params, "take the model parameters from a fit result file (fit_*.json); overrides the options above");
   cmd->callback([o] { run(*o); });
 }
 

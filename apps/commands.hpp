@@ -14,5 +14,6 @@ void add_report_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_experiments_command(CLI::App& app);
 void add_runs_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
 
 }  // namespace ugm::apps

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   ugm::apps::add_experiments_command(app);
   ugm::apps::add_synth_command(app);
   ugm::apps::add_runs_command(app);
+  ugm::apps::add_fit_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,11 +1,14 @@
 # Calibration layer: measured data bands, synthetic laboratory, run database, objectives,
 # optimisation, scatter, diagnosis. It depends on core only (DEVELOPERS.md layout).
 find_package(SQLite3 REQUIRED)
+find_package(NLopt REQUIRED)
 add_library(ugm_calib
   measured_band.cpp
   synthetic_lab.cpp
   sqlite_handle.cpp
   run_database.cpp
   recorded_simulation.cpp
-  run_queries.cpp)
-target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3)
+  run_queries.cpp
+  objective.cpp
+  calibration.cpp)
+target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

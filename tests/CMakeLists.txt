@@ -15,7 +15,8 @@ add_executable(ugm_unit_tests
   test_cell_grid.cpp
   test_experiment_data.cpp
   test_synthetic_lab.cpp
-  test_run_database.cpp)
+  test_run_database.cpp
+  test_calibration.cpp)
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
@@ -98,3 +99,21 @@ foreach(statement "DELETE FROM runs" "UPDATE runs SET cw = 1" "DROP TABLE runs" 
     COMMAND ${expect} 1 "refused: only one read-only SELECT" ${cli} runs sql --db ${CMAKE_CURRENT_BINARY_DIR}/db_reuse/runs.sqlite "${statement}")
   set_tests_properties(cli.runs_sql_refuses_${name} PROPERTIES DEPENDS db.reuse)
 endforeach()
+
+# fit: bad input before any simulation, from the command line.
+set(handmade ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab)
+add_test(NAME cli.fit_rejects_start_outside_bounds
+  COMMAND ${expect} 1 "E_GPa = 45 lies outside its bounds \\[50, 80\\]" ${cli} fit --experiment ${handmade} --bounds E=50:80 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_unknown_algorithm
+  COMMAND ${expect} 1 "--algorithm 'magic': unknown; expected one of bobyqa" ${cli} fit --experiment ${handmade} --algorithm magic --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_unknown_parameter
+  COMMAND ${expect} 1 "unknown parameter 'youngs'" ${cli} fit --experiment ${handmade} --fit youngs --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_no_measurements
+  COMMAND ${expect} 1 "mini_equal.*no repetitions" ${cli} fit --experiment ${mini} --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_zero_seeds
+  COMMAND ${expect} 1 "--seeds 0: expected K >= 1" ${cli} fit --experiment ${handmade} --seeds 0 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_other_model
+  COMMAND ${expect} 1 "other_model.json.*unknown.*another model" ${cli} fit --experiment ${handmade} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.simulate_rejects_other_model
+  COMMAND ${expect} 1 "other_model.json.*another model" ${cli} simulate --experiment ${mini} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME fit.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_resume_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/fit_resume)

@@ -1,0 +1,198 @@
+// `ugmcalib fit`: the inverse analysis (calib/calibration.hpp) from the command line, with the
+// result file and plot in results/ and progress with the best value and an ETA on stderr.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.hpp"
+#include "apps/gnuplot_figure.hpp"
+#include "calib/calibration.hpp"
+#include "calib/measured_band.hpp"
+#include "calib/run_database.hpp"
+#include "core/atomic_file.hpp"
+#include "core/number_text.hpp"
+#include "core/units.hpp"
+
+namespace ugm::apps {
+
+namespace {
+
+// Short names a user may type: E, sigma_w, Cw.
+std::string canonical_name(std::string name) {
+  if (name == "E") return "E_GPa";
+  if (name == "sigma_w" || name == "sigmaw") return "sigma_w_MPa";
+  if (name == "Cw") return "cw";
+  return name;
+}
+
+std::pair<std::string, std::string> split_assignment(const std::string& text, const std::string& option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument(option + " '" + text + "': expected NAME=VALUE");
+  return {canonical_name(text.substr(0, eq)), text.substr(eq + 1)};
+}
+
+double parse_number(const std::string& text, const std::string& context) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+    throw std::invalid_argument(context + ": '" + text + "' is not a number");
+  return v;
+}
+
+struct FitOptions {
+  std::string experiment, experiments_root = "experiments";
+  std::string fit = "E_GPa,sigma_w_MPa,cw";
+  std::vector<std::string> set, start, bounds;
+  std::string params;
+  FitSpec spec;
+  std::string db, out = "results";
+  bool quiet = false, json = false;
+};
+
+void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::path& dir) {
+  GnuplotFigure figure;
+  figure.name = "fit_" + e.id;
+  figure.csv = "series,compression_mm,force_kN,min_kN,max_kN\n";
+  char row[160];
+  for (const BandPoint& p : measured_band(e).points) {
+    std::snprintf(row, sizeof row, "band,%.4f,%.4f,%.4f,%.4f\n", units::m_to_mm(p.compression_m), units::N_to_kN(p.mean_force_N),
+                  units::N_to_kN(p.min_force_N), units::N_to_kN(p.max_force_N));
+    figure.csv += row;
+  }
+  std::string series;
+  for (std::size_t k = 0; k < r.best_runs.size(); ++k) {
+    const std::string id = "seed" + std::to_string(k + 1);
+    for (const CurvePoint& p : r.best_runs[k].compression.curve) {
+      if (p.unloading) break;
+      std::snprintf(row, sizeof row, "%s,%.4f,%.4f,,\n", id.c_str(), units::m_to_mm(p.compression_m), units::N_to_kN(p.force_N));
+      figure.csv += row;
+    }
+    char title[96];
+    std::snprintf(title, sizeof title, "fitted, seed %zu (Bg %.2f %%)", k + 1, r.best_runs[k].bg_percent);
+    series += ", \\\n  '' using 2:(strcol(1) eq '" + id + "' ? $3 : NaN) with lines lw 1.5 title '" + title + "'";
+  }
+  const auto& p = r.json["parameters"];
+  char title[256];
+  std::snprintf(title, sizeof title, "%s fit: E %.1f GPa, sigma_w %.0f MPa, Cw %.3f; Bg measured %.2f %%, simulated %.2f %%", e.id.c_str(),
+                p["E_GPa"]["value"].get<double>(), p["sigma_w_MPa"]["value"].get<double>(), p["cw"]["value"].get<double>(),
+                r.targets.bg_mean_percent, r.json["seed_scatter_at_optimum"]["bg_mean_percent"].get<double>());
+  figure.script_body = std::string("set title '") + title + "' noenhanced\n"
+                       "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
+                       "plot '" + figure.name + ".csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
+                       "with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max band', \\\n"
+                       "  '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2.5 lc rgb 'black' title 'measured mean'" + series + "\n";
+  draw(figure, dir);
+}
+
+void run(FitOptions o) {
+  // Everything is checked before the first simulation.
+  const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  FitSpec spec = o.spec;
+  if (!o.params.empty()) spec.start = parameters_from_fit_file(o.params);
+  spec.fit.clear();
+  for (std::size_t a = 0, b; a <= o.fit.size(); a = b + 1) {
+    b = o.fit.find(',', a);
+    if (b == std::string::npos) b = o.fit.size();
+    const std::string name = canonical_name(o.fit.substr(a, b - a));
+    if (name.empty()) continue;
+    parameter_value(spec.start, name);  // unknown names fail here
+    spec.fit.push_back(name);
+  }
+  for (const auto& text : o.set) {
+    const auto [name, value] = split_assignment(text, "--set");
+    if (std::find(spec.fit.begin(), spec.fit.end(), name) != spec.fit.end())
+      throw std::invalid_argument("--set " + text + ": " + name + " is fitted; use --start to choose where the fit starts");
+    parameter_value(spec.start, name) = parse_number(value, "--set " + text);
+  }
+  for (const auto& text : o.start) {
+    const auto [name, value] = split_assignment(text, "--start");
+    parameter_value(spec.start, name) = parse_number(value, "--start " + text);
+  }
+  for (const auto& text : o.bounds) {
+    const auto [name, range] = split_assignment(text, "--bounds");
+    const auto colon = range.find(':');
+    if (colon == std::string::npos) throw std::invalid_argument("--bounds '" + text + "': expected NAME=LOWER:UPPER");
+    parameter_value(spec.start, name);
+    spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
+  }
+  spec.validate();
+  measured_targets(experiment, spec.objective, static_cast<std::size_t>(std::max(1, spec.seeds)));  // data fit to be fitted?
+
+  const std::filesystem::path db = default_run_database_path(o.db);
+  std::function<void(const FitProgress&)> progress;
+  if (!o.quiet) {
+    std::cerr << "fitting " << experiment.id << ": " << o.fit << " with " << spec.algorithm << (spec.global ? " after " + spec.global_algorithm : "")
+              << ", K = " << spec.seeds << " seeds per point, at most " << spec.max_evals << " evaluations; runs in " << db.string() << "\n";
+    progress = [&spec](const FitProgress& f) {
+      const double per_eval = f.elapsed_s / std::max(1, f.evaluation);
+      const int remaining = std::max(0, f.max_evaluations - f.evaluation) + 2 * static_cast<int>(spec.fit.size()) + 1;
+      std::string best;
+      for (const auto& name : spec.fit) best += " " + name + " " + number_text(std::round(parameter_value(f.best, name) * 1000) / 1000);
+      std::fprintf(stderr, "[%s %d/%d] objective %.3f, best %.3f at%s; %.0f s, ETA <= %.0f s\n", f.stage.c_str(), f.evaluation,
+                   f.max_evaluations, f.objective, f.best_objective, best.c_str(), f.elapsed_s, per_eval * remaining);
+    };
+  }
+  const FitResult result = run_fit(db, experiment, spec, progress);
+
+  const std::filesystem::path out_dir = o.out;
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path file = out_dir / ("fit_" + experiment.id + ".json");
+  write_file_atomically(file, result.json.dump(2) + "\n");
+  draw_fit(experiment, result, out_dir);
+  if (o.json) {
+    std::cout << result.json.dump() << "\n";
+    return;
+  }
+  std::printf("%s: objective %.3f (chi2/dof %.2f), %d evaluations, %d DEM runs simulated, %d reused, %.0f s\n", experiment.id.c_str(),
+              result.json["objective"].get<double>(), result.json["chi2_per_dof"].get<double>(), result.evaluations, result.runs_simulated,
+              result.runs_reused, result.json["wall_s"].get<double>());
+  for (const auto& name : spec.fit) {
+    const auto& p = result.json["parameters"][name];
+    if (p["stderr"].is_null())
+      std::printf("  %-12s %10.4g   not identifiable\n", name.c_str(), p["value"].get<double>());
+    else
+      std::printf("  %-12s %10.4g +- %-9.3g 95 %% [%.4g, %.4g]\n", name.c_str(), p["value"].get<double>(), p["stderr"].get<double>(),
+                  p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
+  }
+  for (const auto& w : result.json["warnings"]) std::printf("  warning: %s\n", w.get<std::string>().c_str());
+  const auto& s = result.json["seed_scatter_at_optimum"];
+  std::printf("  Bg: measured %.3f %% (sd %.3f over repetitions), simulated %.3f %% (sd %.3f over %d seeds)\n",
+              s["bg_measured_mean_percent"].get<double>(), s["bg_measured_sd_percent"].get<double>(), s["bg_mean_percent"].get<double>(),
+              s["bg_seed_sd_percent"].get<double>(), spec.seeds);
+  std::printf("  wrote %s and %s\n", file.string().c_str(), (out_dir / ("fit_" + experiment.id + ".png")).string().c_str());
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app) {
+  auto o = std::make_shared<FitOptions>();
+  CLI::App* cmd = app.add_subcommand("fit", "Fit model parameters to an experiment's measured curves and Bg (NLopt)");
+  cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a folder with measurements")->required();
+  cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
+  cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu)")->capture_default_str();
+  cmd->add_option("--set", o->set, "fix a parameter that is not fitted, NAME=VALUE (repeatable)");
+  cmd->add_option("--start", o->start, "start point of a fitted parameter, NAME=VALUE (default: the paper's Table 3)");
+  cmd->add_option("--bounds", o->bounds, "bounds of a fitted parameter, NAME=LOWER:UPPER");
+  cmd->add_option("--params", o->params, "start from a previous result file (fit_*.json)");
+  cmd->add_option("--seeds", o->spec.seeds, "K seed pairs averaged per parameter point (common random numbers)")->capture_default_str();
+  cmd->add_option("--algorithm", o->spec.algorithm, "local search: bobyqa, sbplx, cobyla, neldermead")->capture_default_str();
+  cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");
+  cmd->add_option("--global-algorithm", o->spec.global_algorithm, "direct-l or crs2")->capture_default_str();
+  cmd->add_option("--max-evals", o->spec.max_evals, "most objective evaluations (each K simulations)")->capture_default_str();
+  cmd->add_option("--threads", o->spec.parallel_seeds, "seeds simulated at once (0: one per core)")->capture_default_str();
+  cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
+  cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
+  cmd->add_option("--out", o->out, "folder of fit_<experiment>.json and its plot")->capture_default_str();
+  cmd->add_flag("--json", o->json, "print the result file on stdout");
+  cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace ugm::apps

@@ -1,0 +1,495 @@
+#include "calib/calibration.hpp"
+
+#include <nlopt.hpp>
+
+#include <gsl/gsl_cdf.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <thread>
+
+#include "calib/recorded_simulation.hpp"
+#include "core/build_version.hpp"
+#include "core/number_text.hpp"
+#include "core/physics_version.hpp"
+
+namespace ugm {
+
+namespace {
+
+const std::map<std::string, nlopt::algorithm>& local_algorithms() {
+  static const std::map<std::string, nlopt::algorithm> a{
+      {"bobyqa", nlopt::LN_BOBYQA}, {"sbplx", nlopt::LN_SBPLX}, {"cobyla", nlopt::LN_COBYLA}, {"neldermead", nlopt::LN_NELDERMEAD}};
+  return a;
+}
+const std::map<std::string, nlopt::algorithm>& global_algorithms() {
+  static const std::map<std::string, nlopt::algorithm> a{{"direct-l", nlopt::GN_DIRECT_L}, {"crs2", nlopt::GN_CRS2_LM}};
+  return a;
+}
+
+std::string known(const std::map<std::string, nlopt::algorithm>& m) {
+  std::string s;
+  for (const auto& [name, _] : m) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+Bounds bounds_of(const FitSpec& spec, const std::string& name) {
+  const auto it = spec.bounds.find(name);
+  return it == spec.bounds.end() ? default_bounds(name) : it->second;
+}
+
+// K seeds of one parameter point, in parallel threads, each with its own database connection.
+class SeedEvaluator {
+ public:
+  SeedEvaluator(std::filesystem::path db, const Experiment& e, const FitSpec& spec) : db_(std::move(db)), experiment_(e), spec_(spec) {
+    const int cores = std::max(1u, std::thread::hardware_concurrency());
+    parallel_ = spec.parallel_seeds > 0 ? spec.parallel_seeds : std::min(cores, spec.seeds);
+    threads_per_run_ = std::max(1, cores / parallel_);
+  }
+
+  struct Point {
+    std::vector<RunResult> runs;
+    std::vector<std::int64_t> run_ids;
+    int simulated = 0, reused = 0;
+  };
+
+  Point evaluate(const ModelParameters& p) const {
+    Point out;
+    out.runs.resize(static_cast<std::size_t>(spec_.seeds));
+    out.run_ids.resize(out.runs.size());
+    std::vector<char> reused(out.runs.size(), 0);
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel_));
+    std::vector<std::thread> workers;
+    for (int w = 0; w < parallel_; ++w)
+      workers.emplace_back([&, w] {
+        try {
+          RunDatabase db(db_);
+          for (int k = w; k < spec_.seeds; k += parallel_) {
+            RunOptions o = spec_.run;
+            o.packing_seed = o.strength_seed = static_cast<std::uint64_t>(k + 1);
+            o.threads = threads_per_run_;
+            RecordedRun r = simulate_recorded(db, experiment_, p, o);
+            out.runs[k] = std::move(r.result);
+            out.run_ids[k] = r.run_id;
+            reused[k] = r.reused;
+          }
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+        }
+      });
+    for (auto& t : workers) t.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    for (char r : reused) (r ? out.reused : out.simulated) += 1;
+    return out;
+  }
+
+ private:
+  std::filesystem::path db_;
+  const Experiment& experiment_;
+  const FitSpec& spec_;
+  int parallel_ = 1, threads_per_run_ = 1;
+};
+
+struct Uncertainty {
+  std::vector<double> stderr_;
+  std::vector<bool> identifiable;
+  Eigen::MatrixXd correlation;
+  std::vector<std::string> warnings;
+  double chi2_reduced = 0.0;
+};
+
+}  // namespace
+
+const std::vector<std::string>& fittable_parameter_names() {
+  static const std::vector<std::string> names{"E_GPa", "sigma_w_MPa", "cw", "m", "mu", "mu_wall", "nu"};
+  return names;
+}
+
+double& parameter_value(ModelParameters& p, const std::string& name) {
+  if (name == "E_GPa") return p.E_GPa;
+  if (name == "sigma_w_MPa") return p.sigma_w_MPa;
+  if (name == "cw") return p.cw;
+  if (name == "m") return p.m;
+  if (name == "mu") return p.mu;
+  if (name == "mu_wall") return p.mu_wall;
+  if (name == "nu") return p.nu;
+  throw std::invalid_argument("unknown parameter '" + name + "'; expected one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu");
+}
+
+double parameter_value(const ModelParameters& p, const std::string& name) { return parameter_value(const_cast<ModelParameters&>(p), name); }
+
+Bounds default_bounds(const std::string& name) {
+  if (name == "E_GPa") return {5.0, 150.0};
+  if (name == "sigma_w_MPa") return {50.0, 1000.0};
+  if (name == "cw") return {0.02, 1.0};
+  if (name == "m") return {1.0, 10.0};
+  if (name == "mu" || name == "mu_wall") return {0.0, 1.2};
+  if (name == "nu") return {0.0, 0.45};
+  throw std::invalid_argument("unknown parameter '" + name + "'; expected one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu");
+}
+
+void FitSpec::validate() const {
+  if (fit.empty()) throw std::invalid_argument("--fit: no parameter to fit; expected e.g. E_GPa,sigma_w_MPa,cw");
+  for (std::size_t i = 0; i < fit.size(); ++i) {
+    const Bounds b = bounds_of(*this, fit[i]);
+    const double x = parameter_value(start, fit[i]);
+    if (!(b.lower < b.upper))
+      throw std::invalid_argument("bounds of " + fit[i] + ": [" + number_text(b.lower) + ", " + number_text(b.upper) + "]; expected lower < upper");
+    if (x < b.lower || x > b.upper)
+      throw std::invalid_argument("start point " + fit[i] + " = " + number_text(x) + " lies outside its bounds [" + number_text(b.lower) + ", " +
+                                  number_text(b.upper) + "]");
+    for (std::size_t j = 0; j < i; ++j)
+      if (fit[j] == fit[i]) throw std::invalid_argument("--fit names " + fit[i] + " twice");
+  }
+  for (const auto& [name, _] : bounds)
+    if (std::find(fit.begin(), fit.end(), name) == fit.end()) {
+      parameter_value(start, name);  // unknown names fail here
+    }
+  start.validate();
+  if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
+  if (max_evals < 1) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected at least 1");
+  if (!local_algorithms().count(algorithm))
+    throw std::invalid_argument("--algorithm '" + algorithm + "': unknown; expected one of " + known(local_algorithms()));
+  if (global && !global_algorithms().count(global_algorithm))
+    throw std::invalid_argument("--global-algorithm '" + global_algorithm + "': unknown; expected one of " + known(global_algorithms()));
+}
+
+FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
+                  const std::function<void(const FitProgress&)>& progress) {
+  spec.validate();
+  MeasuredTargets targets = measured_targets(experiment, spec.objective, static_cast<std::size_t>(spec.seeds));
+  const auto start_time = std::chrono::steady_clock::now();
+  const std::size_t n = spec.fit.size();
+  std::vector<Bounds> bounds;
+  for (const auto& name : spec.fit) bounds.push_back(bounds_of(spec, name));
+
+  auto to_parameters = [&](const std::vector<double>& x) {
+    ModelParameters p = spec.start;
+    for (std::size_t i = 0; i < n; ++i)
+      parameter_value(p, spec.fit[i]) = bounds[i].lower + std::clamp(x[i], 0.0, 1.0) * (bounds[i].upper - bounds[i].lower);
+    return p;
+  };
+
+  nlohmann::ordered_json arguments = {{"experiment", experiment.id}, {"fit", spec.fit}, {"start", spec.start.to_json()},
+                                      {"seeds", spec.seeds}, {"algorithm", spec.algorithm}, {"global", spec.global},
+                                      {"max_evals", spec.max_evals}, {"objective", spec.objective.to_json()}};
+  RunDatabase db(database);
+  const std::int64_t study = db.begin_study("calibration", experiment.id, arguments);
+
+  const SeedEvaluator evaluator(database, experiment, spec);
+  FitResult result;
+  result.targets = targets;
+  struct Evaluated {
+    Residuals residuals;
+    SeedEvaluator::Point point;
+  };
+  std::map<std::vector<double>, Evaluated> memo;
+  double best_objective = HUGE_VAL;
+  std::vector<double> best_x;
+  std::string stage = "local";
+  std::vector<std::int64_t> all_runs;
+
+  auto evaluate = [&](const ModelParameters& p, const std::string& role) -> const Evaluated& {
+    std::vector<double> key;
+    for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(p, name));
+    if (auto it = memo.find(key); it != memo.end()) return it->second;
+    SeedEvaluator::Point point = evaluator.evaluate(p);
+    result.runs_simulated += point.simulated;
+    result.runs_reused += point.reused;
+    for (std::int64_t id : point.run_ids) {
+      db.link_study_run(study, id, role);
+      all_runs.push_back(id);
+    }
+    Residuals r = residuals(targets, spec.objective, point.runs);
+    return memo.emplace(key, Evaluated{std::move(r), std::move(point)}).first->second;
+  };
+
+  auto objective = [&](const std::vector<double>& x) {
+    const ModelParameters p = to_parameters(x);
+    ++result.evaluations;
+    const double value = evaluate(p, "evaluation").residuals.sum_of_squares();
+    if (value < best_objective) best_objective = value, best_x = x;
+    if (progress) {
+      FitProgress f;
+      f.evaluation = result.evaluations;
+      f.max_evaluations = spec.max_evals;
+      f.objective = value;
+      f.best_objective = best_objective;
+      f.best = to_parameters(best_x);
+      f.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      f.stage = stage;
+      progress(f);
+    }
+    return value;
+  };
+  struct Thunk {
+    std::function<double(const std::vector<double>&)> f;
+  } thunk{objective};
+  auto nlopt_objective = [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Thunk*>(data)->f(x); };
+
+  // The start point's seeds, simulated first, give the seed scatter pooled into the residual scales.
+  {
+    SeedEvaluator::Point first = evaluator.evaluate(spec.start);
+    result.runs_simulated += first.simulated;
+    result.runs_reused += first.reused;
+    for (std::int64_t id : first.run_ids) db.link_study_run(study, id, "start"), all_runs.push_back(id);
+    pool_with_seed_scatter(targets, spec.objective, first.runs);
+    result.targets = targets;
+    std::vector<double> key;
+    for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(spec.start, name));
+    Residuals r = residuals(targets, spec.objective, first.runs);
+    memo.emplace(key, Evaluated{std::move(r), std::move(first)});
+  }
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = (parameter_value(spec.start, spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
+  try {
+    int local_evals = spec.max_evals;
+    if (spec.global) {
+      stage = "global";
+      nlopt::opt g(global_algorithms().at(spec.global_algorithm), static_cast<unsigned>(n));
+      g.set_lower_bounds(std::vector<double>(n, 0.0));
+      g.set_upper_bounds(std::vector<double>(n, 1.0));
+      g.set_min_objective(nlopt_objective, &thunk);
+      g.set_maxeval(spec.max_evals / 2);
+      double value = 0.0;
+      try {
+        g.optimize(x, value);
+      } catch (const nlopt::roundoff_limited&) {
+      }
+      x = best_x;
+      local_evals = spec.max_evals - result.evaluations;
+      stage = "local";
+    }
+    if (local_evals > 0) {
+      nlopt::opt local(local_algorithms().at(spec.algorithm), static_cast<unsigned>(n));
+      local.set_lower_bounds(std::vector<double>(n, 0.0));
+      local.set_upper_bounds(std::vector<double>(n, 1.0));
+      local.set_min_objective(nlopt_objective, &thunk);
+      local.set_maxeval(local_evals);
+      local.set_xtol_rel(spec.xtol_rel);
+      local.set_initial_step(std::vector<double>(n, 0.1));
+      double value = 0.0;
+      try {
+        local.optimize(x, value);
+      } catch (const nlopt::roundoff_limited&) {
+        // the best point found so far stands
+      }
+    }
+  } catch (const std::exception& error) {
+    db.finish_study(study, "failed", {{"error", error.what()}});
+    throw;
+  }
+
+  // The answer and its uncertainty: central differences of the residuals around the optimum.
+  const ModelParameters best = to_parameters(best_x);
+  const Evaluated& at_best = evaluate(best, "optimum");
+  const Eigen::Index m_res = static_cast<Eigen::Index>(at_best.residuals.values.size());
+  Eigen::MatrixXd J(m_res, static_cast<Eigen::Index>(n));
+  std::vector<double> steps(n);
+  stage = "jacobian";
+  for (std::size_t i = 0; i < n; ++i) {
+    const double value = parameter_value(best, spec.fit[i]);
+    double h = spec.jacobian_step_relative * std::max(std::abs(value), 0.05 * (bounds[i].upper - bounds[i].lower));
+    ModelParameters plus = best, minus = best;
+    double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
+    parameter_value(plus, spec.fit[i]) = hi;
+    parameter_value(minus, spec.fit[i]) = lo;
+    const Residuals& rp = evaluate(plus, "jacobian").residuals;
+    const Residuals& rm = evaluate(minus, "jacobian").residuals;
+    for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / (hi - lo);
+    steps[i] = 0.5 * (hi - lo);
+    if (progress) {
+      FitProgress f;
+      f.evaluation = result.evaluations;
+      f.max_evaluations = spec.max_evals;
+      f.objective = f.best_objective = best_objective;
+      f.best = best;
+      f.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+      f.stage = "jacobian " + spec.fit[i];
+      progress(f);
+    }
+  }
+  const double chi2 = at_best.residuals.sum_of_squares();
+  const double dof = std::max(1.0, double(m_res) - double(n));
+  const double scale = std::max(1.0, chi2 / dof);  // a misfit larger than the scatter widens the intervals
+  const Eigen::MatrixXd H = J.transpose() * J;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  const double largest = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  std::vector<bool> flat_direction(n, false);
+  for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
+    const double lambda = eig.eigenvalues()(k);
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    if (lambda > 1e-10 * largest && lambda > 1e-12) {
+      cov += v * v.transpose() / lambda;
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        if (std::abs(v(static_cast<Eigen::Index>(i))) > 0.1) flat_direction[i] = true;
+    }
+  }
+  cov *= scale;
+
+  // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known.
+  const double t_quantile = gsl_cdf_tdist_Pinv(0.975, targets.degrees_of_freedom());
+  nlohmann::ordered_json parameters;
+  std::vector<std::string> warnings;
+  std::vector<double> stderrs(n, HUGE_VAL);
+  for (const auto& name : fittable_parameter_names()) {
+    const auto pos = std::find(spec.fit.begin(), spec.fit.end(), name);
+    const double value = parameter_value(best, name);
+    if (pos == spec.fit.end()) {
+      parameters[name] = {{"value", value}, {"fitted", false}, {"stderr", nullptr}, {"ci95", nullptr}};
+      continue;
+    }
+    const std::size_t i = static_cast<std::size_t>(pos - spec.fit.begin());
+    const double se = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
+    const double range = bounds[i].upper - bounds[i].lower;
+    const bool identifiable = !flat_direction[i] && J.col(static_cast<Eigen::Index>(i)).norm() > 0.0 && 2 * t_quantile * se < range;
+    if (identifiable) {
+      stderrs[i] = se;
+      parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", se},
+                          {"ci95", {std::max(bounds[i].lower, value - t_quantile * se), std::min(bounds[i].upper, value + t_quantile * se)}},
+                          {"identifiable", true}, {"jacobian_step", steps[i]}};
+    } else {
+      parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", nullptr}, {"ci95", nullptr}, {"identifiable", false},
+                          {"jacobian_step", steps[i]}};
+      warnings.push_back(name + " is not identifiable from these data: changing it by +-" + number_text(steps[i]) +
+                         (J.col(static_cast<Eigen::Index>(i)).norm() == 0.0 ? " changes no residual at all"
+                                                                            : " is not told apart from the others within the bounds") +
+                         "; its value is the optimiser's last point, not a measurement");
+    }
+  }
+  parameters["weakening"] = best.weakening;
+  parameters["fragments"] = best.fragments;
+  nlohmann::ordered_json correlation = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!std::isfinite(stderrs[i]) || !std::isfinite(stderrs[j]) || stderrs[i] == 0 || stderrs[j] == 0) {
+        row.push_back(nullptr);
+        continue;
+      }
+      const double c = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) / (stderrs[i] * stderrs[j]);
+      row.push_back(c);
+      if (j < i && std::abs(c) > 0.9)
+        warnings.push_back(spec.fit[i] + " and " + spec.fit[j] + " trade off (correlation " + number_text(std::round(c * 100) / 100) +
+                           "): the data pin down a combination of them better than either");
+    }
+    correlation.push_back(row);
+  }
+
+  // Seed scatter at the optimum beside the experimental scatter.
+  std::vector<double> bg_seeds;
+  for (const RunResult& r : at_best.point.runs) bg_seeds.push_back(r.bg_percent);
+  const double bg_seed_mean = std::accumulate(bg_seeds.begin(), bg_seeds.end(), 0.0) / double(bg_seeds.size());
+  double bg_seed_var = 0.0;
+  for (double b : bg_seeds) bg_seed_var += (b - bg_seed_mean) * (b - bg_seed_mean);
+  const double bg_seed_sd = bg_seeds.size() > 1 ? std::sqrt(bg_seed_var / double(bg_seeds.size() - 1)) : 0.0;
+  nlohmann::ordered_json level_scatter = nlohmann::ordered_json::array();
+  for (std::size_t l = 0; l < targets.levels_N.size(); ++l) {
+    std::vector<double> u;
+    for (const RunResult& r : at_best.point.runs) u.push_back(first_crossing(r, targets.levels_N[l]).value_or(r.compression.compression_at_peak_m));
+    const double mean = std::accumulate(u.begin(), u.end(), 0.0) / double(u.size());
+    double var = 0.0;
+    for (double v : u) var += (v - mean) * (v - mean);
+    level_scatter.push_back({{"force_kN", targets.levels_N[l] / 1e3},
+                             {"simulated_mean_mm", 1e3 * mean},
+                             {"simulated_seed_sd_mm", u.size() > 1 ? 1e3 * std::sqrt(var / double(u.size() - 1)) : 0.0},
+                             {"measured_mean_mm", 1e3 * targets.compression_mean_m[l]},
+                             {"measured_sd_mm", 1e3 * targets.compression_sd_m[l]}});
+  }
+  std::vector<std::int64_t> best_ids = at_best.point.run_ids;
+  std::sort(all_runs.begin(), all_runs.end());
+  all_runs.erase(std::unique(all_runs.begin(), all_runs.end()), all_runs.end());
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+
+  nlohmann::ordered_json residual_json = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < at_best.residuals.values.size(); ++k)
+    residual_json.push_back({{"name", at_best.residuals.names[k]}, {"value", at_best.residuals.values[k]}});
+  nlohmann::ordered_json out;
+  out["experiment"] = experiment.id;
+  out["parameters"] = parameters;
+  out["fitted"] = spec.fit;
+  out["correlation"] = {{"names", spec.fit}, {"matrix", correlation}};
+  out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by central differences with steps of " +
+                              number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(targets.degrees_of_freedom()) + ") se = +- " +
+                              number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds";
+  out["warnings"] = warnings;
+  out["objective"] = chi2;
+  out["chi2_per_dof"] = chi2 / dof;
+  out["residuals"] = residual_json;
+  out["evaluations"] = result.evaluations;
+  out["dem_runs"] = all_runs.size();
+  out["runs_simulated"] = result.runs_simulated;
+  out["runs_reused"] = result.runs_reused;
+  out["seeds"] = {{"count", spec.seeds}, {"packing", nlohmann::ordered_json::array()}, {"strength", nlohmann::ordered_json::array()}};
+  for (int k = 1; k <= spec.seeds; ++k) out["seeds"]["packing"].push_back(k), out["seeds"]["strength"].push_back(k);
+  out["seed_scatter_at_optimum"] = {{"bg_mean_percent", bg_seed_mean}, {"bg_seed_sd_percent", bg_seed_sd},
+                                    {"bg_measured_mean_percent", targets.bg_mean_percent},
+                                    {"bg_measured_sd_percent", targets.bg_sd_percent}, {"levels", level_scatter}};
+  out["algorithm"] = spec.global ? spec.global_algorithm + " then " + spec.algorithm : spec.algorithm;
+  out["max_evals"] = spec.max_evals;
+  nlohmann::ordered_json bounds_json;
+  for (std::size_t i = 0; i < n; ++i) bounds_json[spec.fit[i]] = {bounds[i].lower, bounds[i].upper};
+  out["bounds"] = bounds_json;
+  out["start"] = spec.start.to_json();
+  out["objective_definition"] = spec.objective.to_json();
+  out["measured"] = targets.to_json();
+  out["optimum_run_ids"] = best_ids;
+  out["run_ids"] = all_runs;
+  out["study_id"] = study;
+  out["database"] = database.string();
+  out["wall_s"] = wall_s;
+  out["code_version"] = build_version();
+  out["physics_version"] = physics_version;
+  db.finish_study(study, "done", out);
+
+  result.json = out;
+  result.best = best;
+  result.best_runs = at_best.point.runs;
+  return result;
+}
+
+ModelParameters parameters_from_fit_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot be read (expected a fit result file)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(file.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.contains("parameters") || !j["parameters"].is_object())
+    throw std::invalid_argument(file.string() + ": field 'parameters' missing; expected a fit result file");
+  nlohmann::json flat = nlohmann::json::object();
+  for (const auto& [key, value] : j["parameters"].items()) {
+    if (value.is_object()) {
+      if (!value.contains("value")) throw std::invalid_argument(file.string() + ": field 'parameters." + key + ".value' missing");
+      flat[key] = value["value"];
+    } else {
+      flat[key] = value;
+    }
+  }
+  ModelParameters p;
+  try {
+    p = ModelParameters::from_json(flat, file.string() + ": field 'parameters'");
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    throw std::invalid_argument((what.rfind(file.string(), 0) == 0 ? what : file.string() + ": " + what) +
+                                " (a parameter file from another model?)");
+  }
+  return p;
+}
+
+}  // namespace ugm

@@ -1,0 +1,75 @@
+#pragma once
+// Inverse analysis: NLopt fits chosen model parameters to an experiment's measured curves and Bg
+// through the objective of calib/objective.hpp, with common random numbers (one fixed set of K seed
+// pairs for every parameter point), every run recorded in (and reused from) the run database, and
+// the uncertainty of the answer from the residual Jacobian at the optimum.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/objective.hpp"
+#include "core/simulation.hpp"
+
+namespace ugm {
+
+// The parameters a fit may move, by their names in ModelParameters::to_json.
+const std::vector<std::string>& fittable_parameter_names();
+double& parameter_value(ModelParameters& p, const std::string& name);  // throws on an unknown name
+double parameter_value(const ModelParameters& p, const std::string& name);
+
+struct Bounds {
+  double lower, upper;
+};
+// Physical defaults: E 5-150 GPa, sigma_w 50-1000 MPa, Cw 0.02-1, m 1-10, mu and mu_wall 0-1.2, nu 0-0.45.
+Bounds default_bounds(const std::string& name);
+
+struct FitSpec {
+  std::vector<std::string> fit;            // names of the fitted parameters
+  ModelParameters start;                   // start point of the fitted ones, values of the others
+  std::map<std::string, Bounds> bounds;    // missing: default_bounds
+  int seeds = 8;                           // K seed pairs (packing k, strength k), k = 1..K
+  std::string algorithm = "bobyqa";        // bobyqa, sbplx, cobyla, neldermead
+  bool global = false;                     // a DIRECT-L stage (half the evaluations) before the local search
+  std::string global_algorithm = "direct-l";
+  int max_evals = 40;
+  double xtol_rel = 1e-3;                  // in the normalised [0, 1] coordinates of the bounds
+  double jacobian_step_relative = 0.10;    // central differences, well above the seed noise
+  ObjectiveSpec objective;
+  RunOptions run;                          // cache, speed, time-step safety; seeds are set per run
+  int parallel_seeds = 0;                  // 0: as many as cores (each run on cores / parallel threads)
+
+  // Throws std::invalid_argument on an unknown name or algorithm, a start outside its bounds,
+  // K < 1, max_evals < 1: before any simulation.
+  void validate() const;
+};
+
+struct FitProgress {
+  int evaluation = 0, max_evaluations = 0;
+  double objective = 0.0, best_objective = 0.0;
+  ModelParameters best;
+  double elapsed_s = 0.0;
+  std::string stage;
+};
+
+struct FitResult {
+  nlohmann::ordered_json json;  // the result file (README, "fit result file")
+  ModelParameters best;
+  std::vector<RunResult> best_runs;  // the K seeds at the optimum
+  MeasuredTargets targets;
+  int evaluations = 0, runs_simulated = 0, runs_reused = 0;
+};
+
+FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
+                  const std::function<void(const FitProgress&)>& progress = {});
+
+// Reads a fit result file (or any file with a `parameters` object of the same form) into model
+// parameters; refuses a file from another model (weakening or fragment variant, or parameter set).
+ModelParameters parameters_from_fit_file(const std::filesystem::path& file);
+
+}  // namespace ugm

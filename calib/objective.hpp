@@ -1,0 +1,80 @@
+#pragma once
+// The calibration objective: how far simulated tests are from measured ones (README, "The
+// objective"). Curves are compared by the compression at which each first reaches a set of force
+// levels between the preload and Pmax, so two curves that reach Pmax at different compressions
+// are still comparable, and a load drop after a level is crossed cannot move that level's value
+// (breakage jumps do not fool it). Bg is one more residual. Each residual is scaled by the measured
+// scatter of the repetitions (with a floor where a few repetitions happen to agree) and by the
+// uncertainty of comparing a mean of n repetitions with a mean of K seeds.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "core/experiment.hpp"
+#include "core/simulation.hpp"
+
+namespace ugm {
+
+struct ObjectiveSpec {
+  // Force levels as fractions of the way from the preload to Pmax.
+  std::vector<double> level_fractions{0.05, 0.15, 0.25, 0.35, 0.45, 0.55, 0.65, 0.75, 0.85, 0.95};
+  double compression_floor_mm = 0.1;          // the sd of a level is at least this ...
+  double compression_floor_relative = 0.05;   // ... and at least this share of its mean
+  double bg_floor_percent = 0.15;             // the sd of Bg is at least this ...
+  double bg_floor_relative = 0.10;            // ... and at least this share of its mean
+  bool use_curve = true;
+  bool use_bg = true;
+  // Only levels at or below this force count (the paper's stage 1 fits E on the initial curve).
+  std::optional<double> max_level_kN;
+  nlohmann::ordered_json to_json() const;
+};
+
+struct MeasuredTargets {
+  std::vector<double> levels_N;
+  std::vector<double> compression_mean_m, compression_sd_m, compression_scale_m;  // sd: floored
+  std::size_t curve_repetitions = 0;
+  double bg_mean_percent = 0.0, bg_sd_percent = 0.0, bg_scale_percent = 0.0;
+  std::size_t bg_repetitions = 0;
+  std::size_t seeds = 1;
+  bool pooled = false;
+  std::vector<double> compression_seed_sd_m;
+  std::vector<std::vector<double>> measured_level_compressions_m;  // per repetition, per level
+  // The levels of one curve move together (a soft specimen is soft at every level), so after
+  // pooling the curve residuals are whitened with the Cholesky factor L of their covariance:
+  // r = L^-1 (u_sim - u_meas). Empty: independent levels with compression_scale_m.
+  Eigen::MatrixXd curve_covariance_cholesky;
+  double bg_seed_sd_percent = 0.0;
+  double degrees_of_freedom() const;
+  nlohmann::ordered_json to_json() const;
+};
+
+// Throws (naming the experiment) when it has no measured curves or Bg, or a repetition never
+// reaches a level.
+MeasuredTargets measured_targets(const Experiment& experiment, const ObjectiveSpec& spec, std::size_t seeds);
+
+// The compression at which a curve (compression, force) first reaches `level_N`, interpolated.
+std::optional<double> first_crossing(const std::vector<double>& compression_m, const std::vector<double>& force_N, double level_N);
+std::optional<double> first_crossing(const RunResult& run, double level_N);
+
+struct Residuals {
+  std::vector<double> values;      // curve levels, then Bg
+  std::vector<std::string> names;
+  double sum_of_squares() const;
+};
+
+// Three repetitions give a poor estimate of the specimen-to-specimen scatter, so the scale of each
+// residual pools the measured scatter with the seed scatter of the K simulated specimens at one
+// parameter point (the fit's start point, fixed for the whole fit so that the objective does not
+// move): s^2 = ((n - 1) s_meas^2 + (K - 1) s_sim^2) / (n + K - 2), floored as before. The scale's
+// degrees of freedom, n + K - 2, set the t quantile of the reported intervals. The covariance of
+// the levels is pooled the same way and shrunk by 30 % towards its diagonal (11 specimens do not
+// pin down a 10 x 10 covariance), then whitens the curve residuals.
+void pool_with_seed_scatter(MeasuredTargets& targets, const ObjectiveSpec& spec, const std::vector<RunResult>& seeds);
+
+Residuals residuals(const MeasuredTargets& targets, const ObjectiveSpec& spec, const std::vector<RunResult>& seeds);
+
+}  // namespace ugm

@@ -1,0 +1,104 @@
+// The inverse analysis: it recovers parameters that made synthetic data (within the intervals it
+// reports), and it says so when the data cannot see a parameter.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "calib/calibration.hpp"
+#include "calib/synthetic_lab.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path fixtures = fs::path(UGM_TEST_SOURCE_DIR) / "experiments";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("ugm_test_fit_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("first crossings of force levels ignore the drops after them", "[fit]") {
+  // 0 -> 10 kN over 1 mm, a drop to 4 kN, then up to 20 kN at 3 mm.
+  const std::vector<double> u{0.0, 1e-3, 1.1e-3, 3e-3}, f{0.0, 10e3, 4e3, 20e3};
+  CHECK(*ugm::first_crossing(u, f, 5e3) == Approx(0.5e-3));
+  CHECK(*ugm::first_crossing(u, f, 10e3) == Approx(1e-3));
+  CHECK(*ugm::first_crossing(u, f, 15e3) == Approx(1.1e-3 + 1.9e-3 * 11.0 / 16.0));
+  CHECK_FALSE(ugm::first_crossing(u, f, 25e3).has_value());
+}
+
+TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][slow]") {
+  const fs::path dir = scratch("recovery");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.E_GPa = 30.0;
+  truth.parameters.sigma_w_MPa = 220.0;
+  truth.parameters.cw = 0.5;
+  truth.run.cache_dir = dir / "cache";
+  ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
+  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa", "sigma_w_MPa", "cw"};  // start: the paper's 45 GPa, 300 MPa, 0.3
+  spec.seeds = 4;
+  spec.max_evals = 40;
+  spec.run.cache_dir = dir / "cache";
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
+  for (const auto& [name, value] : {std::pair{"E_GPa", 30.0}, std::pair{"sigma_w_MPa", 220.0}, std::pair{"cw", 0.5}}) {
+    INFO(name << ": " << fit.json["parameters"][name].dump());
+    const auto& p = fit.json["parameters"][name];
+    REQUIRE(p["identifiable"].get<bool>());
+    CHECK(p["ci95"][0].get<double>() <= value);
+    CHECK(p["ci95"][1].get<double>() >= value);
+    CHECK(p["stderr"].get<double>() < 0.35 * value);  // an interval, not a shrug
+  }
+}
+
+TEST_CASE("a parameter the data cannot see is reported as not identifiable", "[fit][slow]") {
+  const fs::path dir = scratch("identifiability");
+  ugm::SynthSpec truth = ugm::default_synth_spec(3);
+  truth.run.cache_dir = dir / "cache";
+  ugm::synthesise(ugm::load_experiment((fixtures / "mini_no_break").string()), truth, dir / "data");
+  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa", "sigma_w_MPa"};
+  spec.start.E_GPa = 35.0;
+  spec.seeds = 2;
+  spec.max_evals = 20;
+  spec.objective.use_bg = false;  // nothing breaks, so there is no Bg to speak of
+  spec.run.cache_dir = dir / "cache";
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
+  CHECK_FALSE(fit.json["parameters"]["sigma_w_MPa"]["identifiable"].get<bool>());
+  CHECK(fit.json["parameters"]["sigma_w_MPa"]["ci95"].is_null());
+  // Not a wide interval but the reason itself: no residual moves with sigma_w when nothing breaks.
+  CHECK(fit.json["warnings"].dump().find("sigma_w_MPa is not identifiable from these data: changing it by") != std::string::npos);
+  CHECK(fit.json["warnings"].dump().find("changes no residual at all") != std::string::npos);
+  // (E is only weakly seen below 1.2 kN, where seating dominates; the test makes no claim on it.)
+}
+
+TEST_CASE("a fit refuses bad input before any simulation", "[fit]") {
+  const fs::path dir = scratch("bad_input");
+  const ugm::Experiment no_data = ugm::load_experiment((fixtures / "mini_equal").string());
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa"};
+  spec.run.cache_dir = dir / "cache";
+  CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", no_data, spec), Catch::Contains("no repetitions"));
+  const ugm::Experiment data = ugm::load_experiment((fixtures / "handmade_lab").string());
+  ugm::FitSpec outside = spec;
+  outside.bounds["E_GPa"] = {50.0, 80.0};
+  CHECK_THROWS_WITH(outside.validate(), Catch::Contains("E_GPa = 45 lies outside its bounds [50, 80]"));
+  ugm::FitSpec algorithm = spec;
+  algorithm.algorithm = "simplex-magic";
+  CHECK_THROWS_WITH(algorithm.validate(), Catch::Contains("'simplex-magic': unknown") && Catch::Contains("bobyqa"));
+  ugm::FitSpec name = spec;
+  name.fit = {"youngs"};
+  CHECK_THROWS_WITH(name.validate(), Catch::Contains("unknown parameter 'youngs'"));
+  ugm::FitSpec no_seeds = spec;
+  no_seeds.seeds = 0;
+  CHECK_THROWS_WITH(no_seeds.validate(), Catch::Contains("--seeds 0"));
+  CHECK_FALSE(fs::exists(dir / "cache"));  // nothing was simulated
+}
