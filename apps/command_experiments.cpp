@@ -80,7 +80,10 @@ void draw_band(const Experiment& e, const MeasuredBand& band, const std::filesys
   figure.name = png.stem().string();
   figure.csv = "series,compression_mm,force_kN,min_kN,max_kN\n";
   char row[128];
+  std::size_t all_reps = 0;
+  for (const BandPoint& p : band.points) all_reps = std::max(all_reps, p.count);
   for (const BandPoint& p : band.points) {
+    if (p.count < all_reps) continue;  // the band ends where the first repetition ends
     std::snprintf(row, sizeof row, "band,%.4f,%.4f,%.4f,%.4f\n", units::m_to_mm(p.compression_m), units::N_to_kN(p.mean_force_N),
                   units::N_to_kN(p.min_force_N), units::N_to_kN(p.max_force_N));
     figure.csv += row;
