@@ -7,16 +7,18 @@
 
 namespace ugm {
 
-std::optional<double> force_at_compression(const Repetition& repetition, double compression_m) {
-  const auto& u = repetition.compression_m;
-  const auto& f = repetition.force_N;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    if (u[k] < compression_m) continue;
-    if (k == 0 || u[k] == u[k - 1]) return f[k];
-    const double t = (compression_m - u[k - 1]) / (u[k] - u[k - 1]);
-    return f[k - 1] + t * (f[k] - f[k - 1]);
+std::optional<double> value_at_first_reach(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (x[k] < at) continue;
+    if (k == 0 || x[k] == x[k - 1]) return y[k];
+    const double t = (at - x[k - 1]) / (x[k] - x[k - 1]);
+    return y[k - 1] + t * (y[k] - y[k - 1]);
   }
   return std::nullopt;
+}
+
+std::optional<double> force_at_compression(const Repetition& repetition, double compression_m) {
+  return value_at_first_reach(repetition.compression_m, repetition.force_N, compression_m);
 }
 
 BgSpread bg_spread(const std::vector<double>& bg_percent) {

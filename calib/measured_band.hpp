@@ -27,6 +27,10 @@ struct MeasuredBand {
   BgSpread bg;
 };
 
+// y at the first sample where x reaches `at`, linear from the sample before; none if x never
+// reaches it. A curve's force at a compression, read on its loading path.
+std::optional<double> value_at_first_reach(const std::vector<double>& x, const std::vector<double>& y, double at);
+
 // Force of a measured curve at compression u: linear between the samples around the first sample
 // at or beyond u (a compliance-corrected curve may step back a little at a load drop; the first
 // crossing is the loading path). None beyond the last sample.

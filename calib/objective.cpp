@@ -5,6 +5,7 @@
 
 #include <gsl/gsl_statistics_double.h>
 
+#include "calib/measured_band.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
@@ -45,13 +46,7 @@ nlohmann::ordered_json MeasuredTargets::to_json() const {
 }
 
 std::optional<double> first_crossing(const std::vector<double>& u, const std::vector<double>& f, double level) {
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    if (f[k] < level) continue;
-    if (k == 0) return u[0];
-    const double t = (level - f[k - 1]) / (f[k] - f[k - 1]);
-    return u[k - 1] + t * (u[k] - u[k - 1]);
-  }
-  return std::nullopt;
+  return value_at_first_reach(f, u, level);  // the compression where the force first reaches the level
 }
 
 std::optional<double> first_crossing(const RunResult& run, double level) {

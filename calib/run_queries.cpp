@@ -9,6 +9,7 @@
 
 #include <gsl/gsl_statistics_double.h>
 
+#include "calib/measured_band.hpp"
 #include "core/units.hpp"
 
 namespace ugm {
@@ -151,15 +152,7 @@ std::vector<RunRow> list_runs(RunDatabase& db, const RunFilter& f) {
   return rows;
 }
 
-std::optional<double> RecordedCurve::force_at(double u) const {
-  for (std::size_t k = 0; k < compression_m.size(); ++k) {
-    if (compression_m[k] < u) continue;
-    if (k == 0 || compression_m[k] == compression_m[k - 1]) return force_N[k];
-    const double t = (u - compression_m[k - 1]) / (compression_m[k] - compression_m[k - 1]);
-    return force_N[k - 1] + t * (force_N[k] - force_N[k - 1]);
-  }
-  return std::nullopt;
-}
+std::optional<double> RecordedCurve::force_at(double u) const { return value_at_first_reach(compression_m, force_N, u); }
 
 RecordedCurve recorded_curve(RunDatabase& db, std::int64_t run_id, bool loading_only) {
   Statement s = db.connection().prepare("SELECT compression_m, force_N FROM run_curve WHERE run_id = ?1" +
