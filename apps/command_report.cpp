@@ -154,7 +154,7 @@ void run(const ReportOptions& o) {
   double max_i = 0.0;
   for (const auto& [id, r] : results) max_i = std::max(max_i, r.compression.max_inertial_number);
   md << "| quasi-static: I < 1e-3 (the paper: below 2e-5 at 1 mm/s) | largest I after the preload " << fmt("%.2e", max_i)
-     << " (head speed controlled to I = " << fmt("%.0e", ugm::default_target_inertial_number) << ") | " << (max_i < 1e-3 ? "yes (I < 1e-3)" : "no") << " |\n";
+     << " (head speed controlled to I = " << fmt("%.2g", ugm::default_target_inertial_number) << ") | " << (max_i < 1e-3 ? "yes (I < 1e-3)" : "no") << " |\n";
   md << "\nThe Bg of a single seed scatters by about a percentage point between seeds for single size "
         "(see the seed-scatter study of issue 7); the paper's \"within 0.5 percentage points\" and \"within about "
         "10 %\" comparisons need measured data (issue 4) and are made there.\n";
