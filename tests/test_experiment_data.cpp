@@ -9,18 +9,15 @@
 #include "calib/measured_band.hpp"
 #include "core/experiment.hpp"
 
+#include "tests/test_paths.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path fixtures = fs::path(UGM_TEST_SOURCE_DIR) / "experiments";
+using ugm::test::fixtures;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ugm_test_data_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return ugm::test::scratch("data_" + name); }
 
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 

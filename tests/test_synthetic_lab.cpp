@@ -11,18 +11,16 @@
 #include "calib/measured_band.hpp"
 #include "calib/synthetic_lab.hpp"
 
+#include "tests/test_paths.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path fixtures = fs::path(UGM_TEST_SOURCE_DIR) / "experiments";
+using ugm::test::fixtures;
 const fs::path shipped = fs::path(UGM_TEST_SOURCE_DIR) / ".." / "experiments";
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ugm_test_synth_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return ugm::test::scratch("synth_" + name, false); }
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
