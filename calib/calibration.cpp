@@ -398,7 +398,7 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   nlohmann::ordered_json level_scatter = nlohmann::ordered_json::array();
   for (std::size_t l = 0; l < targets.levels_N.size(); ++l) {
     std::vector<double> u;
-    for (const RunResult& r : at_best.point.runs) u.push_back(first_crossing(r, targets.levels_N[l]).value_or(r.compression.compression_at_peak_m));
+    for (const RunResult& r : at_best.point.runs) u.push_back(simulated_compression_at(r, targets.levels_N[l]));
     const double mean = std::accumulate(u.begin(), u.end(), 0.0) / double(u.size());
     double var = 0.0;
     for (double v : u) var += (v - mean) * (v - mean);

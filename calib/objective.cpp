@@ -59,6 +59,10 @@ std::optional<double> first_crossing(const RunResult& run, double level) {
   return first_crossing(u, f, level);
 }
 
+double simulated_compression_at(const RunResult& run, double level) {
+  return first_crossing(run, level).value_or(run.compression.compression_at_peak_m);
+}
+
 MeasuredTargets measured_targets(const Experiment& e, const ObjectiveSpec& spec, std::size_t seeds) {
   if (!e.has_measurements())
     throw std::invalid_argument("experiment " + e.id + " (" + e.definition_file.string() +
@@ -121,7 +125,7 @@ void pool_with_seed_scatter(MeasuredTargets& t, const ObjectiveSpec& spec, const
   t.compression_seed_sd_m.clear();
   for (std::size_t l = 0; l < t.levels_N.size(); ++l) {
     std::vector<double> u;
-    for (const RunResult& run : seeds) u.push_back(first_crossing(run, t.levels_N[l]).value_or(run.compression.compression_at_peak_m));
+    for (const RunResult& run : seeds) u.push_back(simulated_compression_at(run, t.levels_N[l]));
     const double seed_sd = sample_sd(u);
     t.compression_seed_sd_m.push_back(seed_sd);
     const double mean = t.compression_mean_m[l];
@@ -145,7 +149,7 @@ void pool_with_seed_scatter(MeasuredTargets& t, const ObjectiveSpec& spec, const
     };
     std::vector<std::vector<double>> simulated(seeds.size());
     for (std::size_t k = 0; k < seeds.size(); ++k)
-      for (double level : t.levels_N) simulated[k].push_back(first_crossing(seeds[k], level).value_or(seeds[k].compression.compression_at_peak_m));
+      for (double level : t.levels_N) simulated[k].push_back(simulated_compression_at(seeds[k], level));
     accumulate(t.measured_level_compressions_m);
     accumulate(simulated);
     cov /= double(t.curve_repetitions) + k - 2.0;
@@ -186,11 +190,7 @@ Residuals residuals(const MeasuredTargets& t, const ObjectiveSpec& spec, const s
   Eigen::VectorXd difference(static_cast<Eigen::Index>(levels));
   for (std::size_t l = 0; l < levels; ++l) {
     std::vector<double> u;
-    for (const RunResult& run : seeds) {
-      const auto crossing = first_crossing(run, t.levels_N[l]);
-      // A simulated test stops at Pmax, so every level below it is crossed.
-      u.push_back(crossing.value_or(run.compression.compression_at_peak_m));
-    }
+    for (const RunResult& run : seeds) u.push_back(simulated_compression_at(run, t.levels_N[l]));
     difference(static_cast<Eigen::Index>(l)) = mean_of(u) - t.compression_mean_m[l];
     r.names.push_back((t.curve_covariance_cholesky.size() ? "whitened u at " : "u at ") +
                       number_text(std::round(units::N_to_kN(t.levels_N[l]) * 100) / 100) + " kN");
