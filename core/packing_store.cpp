@@ -111,10 +111,8 @@ Packing load_stored(const std::filesystem::path& csv, const std::filesystem::pat
 
 }  // namespace
 
-CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem::path& cache_dir,
-                             const std::string& family, const ProgressSink& progress) {
+CachedPacking obtain_packing(const SpecimenSpec& spec, const std::filesystem::path& cache_dir, const ProgressSink& progress) {
   namespace fs = std::filesystem;
-  SpecimenSpec spec = spec_in;
   const std::string key = packing_key(spec);
   const fs::path folder = cache_dir / "packings";
   const fs::path csv = folder / (key + ".csv");
@@ -122,11 +120,6 @@ CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem:
   if (fs::exists(csv) && fs::exists(meta)) return {load_stored(csv, meta), true, csv};
 
   fs::create_directories(folder);
-  const fs::path hint = folder / ("family-" + sha256_hex(family).substr(0, 16) + ".json");
-  if (spec.first_deposition_friction < 0.0 && fs::exists(hint)) {
-    std::ifstream in(hint);
-    spec.first_deposition_friction = nlohmann::json::parse(in).at("deposition_friction");
-  }
   const Packing made = prepare_packing(spec, progress);
   write_packing_csv(csv, made);
   const nlohmann::json m = {{"generator", made.generator_version},
@@ -137,10 +130,9 @@ CachedPacking obtain_packing(const SpecimenSpec& spec_in, const std::filesystem:
                             {"steps", made.steps},
                             {"wall_s", made.wall_s},
                             {"n_particles", made.radius_m.size()},
-                            {"spec", specimen_spec_json(spec_in)}};
+                            {"spec", specimen_spec_json(spec)}};
   // Metadata last: a packing without it is not in the cache, so an interrupted write is redone.
   write_file_atomically(meta, m.dump(2) + "\n");
-  write_file_atomically(hint, nlohmann::json{{"deposition_friction", made.deposition_friction}}.dump() + "\n");
   return {load_stored(csv, meta), false, csv};
 }
 

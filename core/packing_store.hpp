@@ -31,9 +31,8 @@ struct CachedPacking {
   std::filesystem::path file;
 };
 
-// Looks the spec up under `cache_dir`; deposits and stores it when missing. Deposition starts from
-// the mu_dep of any cached packing of the same experiment key (`family`) when one exists.
-CachedPacking obtain_packing(const SpecimenSpec& spec, const std::filesystem::path& cache_dir,
-                             const std::string& family, const ProgressSink& progress = {});
+// Looks the spec up under `cache_dir`; deposits and stores it when missing. What comes back depends
+// on the spec alone, never on what else the cache holds.
+CachedPacking obtain_packing(const SpecimenSpec& spec, const std::filesystem::path& cache_dir, const ProgressSink& progress = {});
 
 }  // namespace ugm

@@ -113,7 +113,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   result.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
   const SpecimenSpec spec = specimen_for(experiment, parameters, options.packing_seed);
-  const CachedPacking cached = obtain_packing(spec, options.cache_dir, experiment.id, hooks.message);
+  const CachedPacking cached = obtain_packing(spec, options.cache_dir, hooks.message);
   const Packing& packing = cached.packing;
   result.n_particles = packing.radius_m.size();
   result.porosity = packing.porosity;

@@ -243,10 +243,9 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
   const DepositionResponse response =
       std::holds_alternative<EqualSpheres>(spec.sizes) ? equal_spheres_response : graded_response;
   const double porosity_per_friction = response.slope;
-  const double first = spec.first_deposition_friction >= 0.0
-                           ? spec.first_deposition_friction
-                           : std::clamp(response.friction + (spec.target_porosity - response.porosity) / response.slope,
-                                        0.0, deposition_friction_max);
+  // A function of the spec alone, so the packing is too (never a hint from another seed).
+  const double first = std::clamp(response.friction + (spec.target_porosity - response.porosity) / response.slope, 0.0,
+                                  deposition_friction_max);
   Packing p = attempt(first);
   bool done = consider(p);
   if (!done) {

@@ -37,7 +37,6 @@ struct SpecimenSpec {
   double friction = 0.7;               // restored after deposition
   double wall_friction = 0.7;
   double poisson_ratio = 0.15;
-  double first_deposition_friction = -1.0;  // a hint (e.g. from another seed); < 0: none
 };
 
 struct Packing {
@@ -51,7 +50,10 @@ struct Packing {
   std::string generator_version;
 };
 
-inline constexpr const char* packing_generator_version = "packing-v1";
+// v2: deposition always starts from the response model's mu_dep. v1 started from the mu_dep of the
+// last packing cached for the same experiment, so a specimen depended on what the cache had seen
+// (and on which of K parallel seeds finished first), not on its spec and seed alone.
+inline constexpr const char* packing_generator_version = "packing-v2";
 
 // Diameters of the specimen in creation order (a function of the spec and packing seed only).
 std::vector<double> specimen_diameters(const SpecimenSpec& spec);

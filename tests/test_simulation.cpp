@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/compression_test.hpp"
+#include "core/packing_store.hpp"
 #include "core/porosity.hpp"
 #include "core/simulation.hpp"
 #include "core/time_step.hpp"
@@ -69,6 +70,28 @@ TEST_CASE("the same seeds give bit-identical runs, with 1 or 2 threads and from 
   options.strength_seed = 5;
   const ugm::RunResult other = run_mini(parameters, options);
   CHECK_FALSE(identical_curves(first, other));
+}
+
+TEST_CASE("a packing depends on its spec and seed alone and not on what the cache has seen before", "[simulation][determinism]") {
+  // packing-v1 started each deposition from the mu_dep of the last packing cached for the same
+  // experiment, so the same seed gave another specimen after a seed that needed several attempts.
+  const ugm::Experiment experiment = ugm::load_experiment((fixtures / "mini_equal").string());
+  const ugm::ModelParameters parameters;
+  const fs::path shared = fresh_cache("history_shared"), alone = fresh_cache("history_alone");
+  // A seed whose deposition needed more than one attempt ends at a mu_dep other than the first guess.
+  std::uint64_t tuned_seed = 0;
+  for (std::uint64_t seed = 1; seed <= 8 && tuned_seed == 0; ++seed)
+    if (ugm::obtain_packing(ugm::specimen_for(experiment, parameters, seed), shared).packing.attempts > 1) tuned_seed = seed;
+  REQUIRE(tuned_seed != 0);
+  const ugm::SpecimenSpec next = ugm::specimen_for(experiment, parameters, 20);
+  const ugm::CachedPacking after_others = ugm::obtain_packing(next, shared);
+  const ugm::CachedPacking first_in_cache = ugm::obtain_packing(next, alone);
+  CHECK_FALSE(after_others.from_cache);
+  CHECK_FALSE(first_in_cache.from_cache);
+  CHECK(after_others.packing.deposition_friction == first_in_cache.packing.deposition_friction);
+  CHECK(after_others.packing.attempts == first_in_cache.packing.attempts);
+  CHECK(after_others.packing.x_m == first_in_cache.packing.x_m);
+  CHECK(after_others.packing.z_m == first_in_cache.packing.z_m);
 }
 
 TEST_CASE("the mini specimen is prepared to its target porosity and loads to Pmax", "[simulation]") {
