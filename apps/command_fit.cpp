@@ -15,6 +15,7 @@
 #include "apps/gnuplot_figure.hpp"
 #include "calib/calibration.hpp"
 #include "calib/measured_band.hpp"
+#include "calib/paper_procedure.hpp"
 #include "calib/run_database.hpp"
 #include "core/atomic_file.hpp"
 #include "core/number_text.hpp"
@@ -52,6 +53,10 @@ struct FitOptions {
   std::vector<std::string> set, start, bounds;
   std::string params;
   FitSpec spec;
+  std::string procedure = "joint";
+  double initial_part_kN = 5.0;
+  std::vector<double> m_candidates{2.0, 3.0, 3.87, 5.0, 7.0};
+  bool fit_given = false;
   std::string db, out = "results";
   bool quiet = false, json = false;
 };
@@ -127,22 +132,37 @@ void run(FitOptions o) {
   }
   spec.validate();
   measured_targets(experiment, spec.objective, static_cast<std::size_t>(std::max(1, spec.seeds)));  // data fit to be fitted?
+  PaperProcedureSpec paper;
+  if (o.procedure == "paper") {
+    if (o.fit_given) throw std::invalid_argument("--fit " + o.fit + ": --procedure paper fits E_GPa, then sigma_w_MPa and cw, then reports m; leave --fit out");
+    paper.base = spec;
+    paper.initial_part_kN = o.initial_part_kN;
+    paper.m_candidates = o.m_candidates;
+    paper.validate(experiment);
+  } else if (o.procedure != "joint") {
+    throw std::invalid_argument("--procedure '" + o.procedure + "': unknown; expected joint or paper");
+  }
 
   const std::filesystem::path db = default_run_database_path(o.db);
   std::function<void(const FitProgress&)> progress;
   if (!o.quiet) {
-    std::cerr << "fitting " << experiment.id << ": " << o.fit << " with " << spec.algorithm << (spec.global ? " after " + spec.global_algorithm : "")
+    std::cerr << "fitting " << experiment.id << ": " << (o.procedure == "paper" ? "the paper's staged procedure" : o.fit) << " with " << spec.algorithm << (spec.global ? " after " + spec.global_algorithm : "")
               << ", K = " << spec.seeds << " seeds per point, at most " << spec.max_evals << " evaluations; runs in " << db.string() << "\n";
     progress = [&spec](const FitProgress& f) {
       const double per_eval = f.elapsed_s / std::max(1, f.evaluation);
       const int remaining = std::max(0, f.max_evaluations - f.evaluation) + 2 * static_cast<int>(spec.fit.size()) + 1;
+      if (f.stage.find("stage 4") == 0) {  // the m scan: no objective, one point per candidate
+        std::fprintf(stderr, "[%s, %d/%d done] %.0f s\n", f.stage.c_str(), f.evaluation, f.max_evaluations, f.elapsed_s);
+        return;
+      }
       std::string best;
       for (const auto& name : spec.fit) best += " " + name + " " + number_text(std::round(parameter_value(f.best, name) * 1000) / 1000);
       std::fprintf(stderr, "[%s %d/%d] objective %.3f, best %.3f at%s; %.0f s, ETA <= %.0f s\n", f.stage.c_str(), f.evaluation,
                    f.max_evaluations, f.objective, f.best_objective, best.c_str(), f.elapsed_s, per_eval * remaining);
     };
   }
-  const FitResult result = run_fit(db, experiment, spec, progress);
+  const FitResult result =
+      o.procedure == "paper" ? run_paper_procedure(db, experiment, paper, progress) : run_fit(db, experiment, spec, progress);
 
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
@@ -164,6 +184,13 @@ void run(FitOptions o) {
       std::printf("  %-12s %10.4g +- %-9.3g 95 %% [%.4g, %.4g]\n", name.c_str(), p["value"].get<double>(), p["stderr"].get<double>(),
                   p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
   }
+  if (result.json.contains("m_from_seed_scatter")) {
+    const auto& m = result.json["m_from_seed_scatter"];
+    std::printf("  m from the seed scatter of Bg (measured sd %.3f %%):", m["measured_bg_sd_percent"].get<double>());
+    for (const auto& c : m["candidates"])
+      std::printf(" m %g: sd %.3f;", c["m"].get<double>(), c["bg_seed_sd_percent"].get<double>());
+    std::printf(" estimate %s, 95 %% %s to %s\n", m["estimate"].dump().c_str(), m["ci95"][0].dump().c_str(), m["ci95"][1].dump().c_str());
+  }
   for (const auto& w : result.json["warnings"]) std::printf("  warning: %s\n", w.get<std::string>().c_str());
   const auto& s = result.json["seed_scatter_at_optimum"];
   std::printf("  Bg: measured %.3f %% (sd %.3f over repetitions), simulated %.3f %% (sd %.3f over %d seeds)\n",
@@ -179,7 +206,18 @@ void add_fit_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fit", "Fit model parameters to an experiment's measured curves and Bg (NLopt)");
   cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a folder with measurements")->required();
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
-  cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu)")->capture_default_str();
+  cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu)")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->fit_given = true; });
+  cmd->add_option("--procedure", o->procedure,
+                  "joint: all --fit parameters at once on the whole objective; paper: the paper's stages (E on the initial curve "
+                  "with breakage off, then sigma_w and Cw on Bg and the upper curve, then m from the seed scatter of Bg)")
+      ->capture_default_str();
+  cmd->add_option("--initial-part-kN", o->initial_part_kN, "--procedure paper: stage 1 fits E on the curve up to this force")
+      ->capture_default_str();
+  cmd->add_option("--m-candidates", o->m_candidates, "--procedure paper: values of m whose Bg seed scatter is set against the measured spread")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--set", o->set, "fix a parameter that is not fitted, NAME=VALUE (repeatable)");
   cmd->add_option("--start", o->start, "start point of a fitted parameter, NAME=VALUE (default: the paper's Table 3)");
   cmd->add_option("--bounds", o->bounds, "bounds of a fitted parameter, NAME=LOWER:UPPER");

@@ -22,6 +22,7 @@ void add_model_parameter_options(CLI::App& cmd, ModelParameters& p) {
   for (const auto& v : registry.fragment_models()) fragments += (fragments.empty() ? "" : ", ") + v.name;
   cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + weakenings)->capture_default_str();
   cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + fragments)->capture_default_str();
+  cmd.add_flag("!--no-breakage", p.breakage, "no contact ever fails (E alone shapes the curve)");
 }
 
 CompressionProgress progress_printer(std::chrono::steady_clock::time_point start, std::string prefix) {

@@ -10,5 +10,6 @@ add_library(ugm_calib
   recorded_simulation.cpp
   run_queries.cpp
   objective.cpp
-  calibration.cpp)
+  calibration.cpp
+  paper_procedure.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

@@ -99,13 +99,13 @@ class SeedEvaluator {
   int parallel_ = 1, threads_per_run_ = 1;
 };
 
-struct Uncertainty {
-  std::vector<double> stderr_;
-  std::vector<bool> identifiable;
-  Eigen::MatrixXd correlation;
-  std::vector<std::string> warnings;
-  double chi2_reduced = 0.0;
-};
+// A point's identity for the memo: every fittable value and whether contacts may fail.
+std::vector<double> memo_key(const ModelParameters& p) {
+  std::vector<double> key;
+  for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(p, name));
+  key.push_back(p.breakage ? 1.0 : 0.0);
+  return key;
+}
 
 }  // namespace
 
@@ -156,7 +156,7 @@ void FitSpec::validate() const {
     }
   start.validate();
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
-  if (max_evals < 1) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected at least 1");
+  if (max_evals < 0) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected 0 (uncertainty at the start point only) or more");
   if (!local_algorithms().count(algorithm))
     throw std::invalid_argument("--algorithm '" + algorithm + "': unknown; expected one of " + known(local_algorithms()));
   if (global && !global_algorithms().count(global_algorithm))
@@ -199,8 +199,7 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   std::vector<std::int64_t> all_runs;
 
   auto evaluate = [&](const ModelParameters& p, const std::string& role) -> const Evaluated& {
-    std::vector<double> key;
-    for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(p, name));
+    const std::vector<double> key = memo_key(p);
     if (auto it = memo.find(key); it != memo.end()) return it->second;
     SeedEvaluator::Point point = evaluator.evaluate(p);
     result.runs_simulated += point.simulated;
@@ -244,17 +243,17 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
     for (std::int64_t id : first.run_ids) db.link_study_run(study, id, "start"), all_runs.push_back(id);
     pool_with_seed_scatter(targets, spec.objective, first.runs);
     result.targets = targets;
-    std::vector<double> key;
-    for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(spec.start, name));
     Residuals r = residuals(targets, spec.objective, first.runs);
-    memo.emplace(key, Evaluated{std::move(r), std::move(first)});
+    best_objective = r.sum_of_squares();
+    memo.emplace(memo_key(spec.start), Evaluated{std::move(r), std::move(first)});
   }
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
     x[i] = (parameter_value(spec.start, spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
+  best_x = x;  // the start point stands until a search finds better (or when max_evals is 0)
   try {
     int local_evals = spec.max_evals;
-    if (spec.global) {
+    if (spec.global && spec.max_evals > 1) {
       stage = "global";
       nlopt::opt g(global_algorithms().at(spec.global_algorithm), static_cast<unsigned>(n));
       g.set_lower_bounds(std::vector<double>(n, 0.0));
@@ -458,6 +457,12 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   result.best = best;
   result.best_runs = at_best.point.runs;
   return result;
+}
+
+SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+                        const FitSpec& spec) {
+  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters);
+  return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
 }
 
 ModelParameters parameters_from_fit_file(const std::filesystem::path& file) {

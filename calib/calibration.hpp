@@ -45,7 +45,8 @@ struct FitSpec {
   int parallel_seeds = 0;                  // 0: as many as cores (each run on cores / parallel threads)
 
   // Throws std::invalid_argument on an unknown name or algorithm, a start outside its bounds,
-  // K < 1, max_evals < 1: before any simulation.
+  // K < 1, max_evals < 0: before any simulation. max_evals 0: no search, the start point's
+  // uncertainty only (the last step of the staged procedure).
   void validate() const;
 };
 
@@ -67,6 +68,16 @@ struct FitResult {
 
 FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress = {});
+
+// The K seed pairs (k, k), k = 1..K, of one parameter point: the fit's common random numbers,
+// simulated in parallel threads (each with its own database connection) or reused when recorded.
+struct SeedRuns {
+  std::vector<RunResult> runs;
+  std::vector<std::int64_t> run_ids;
+  int simulated = 0, reused = 0;
+};
+SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+                        const FitSpec& spec);
 
 // Reads a fit result file (or any file with a `parameters` object of the same form) into model
 // parameters; refuses a file from another model (weakening or fragment variant, or parameter set).

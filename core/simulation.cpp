@@ -40,6 +40,7 @@ nlohmann::ordered_json ModelParameters::to_json() const {
   nlohmann::ordered_json j = {{"E_GPa", E_GPa},         {"sigma_w_MPa", sigma_w_MPa}, {"cw", cw},
                               {"m", m},                 {"mu", mu},                   {"mu_wall", mu_wall},
                               {"nu", nu},               {"weakening", weakening},     {"fragments", fragments}};
+  if (!breakage) j["breakage"] = false;
   return j;
 }
 
@@ -62,9 +63,13 @@ ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::s
         if (!value.is_string()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a string");
         *target = value.get<std::string>(), known = true;
       }
+    if (key == "breakage") {
+      if (!value.is_boolean()) throw std::invalid_argument(where + ".breakage: value " + value.dump() + " is not true or false");
+      p.breakage = value.get<bool>(), known = true;
+    }
     if (!known)
       throw std::invalid_argument(where + ": unknown model parameter '" + key +
-                                  "'; expected E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, weakening, fragments");
+                                  "'; expected E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, weakening, fragments, breakage");
   }
   return p;
 }
@@ -143,7 +148,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   SeededRandom strength(options.strength_seed);
   std::vector<double> quantiles(result.n_particles);
   for (double& u : quantiles) u = strength.uniform_open();
-  system.enable_failure(failure, *weakening, quantiles);
+  if (parameters.breakage) system.enable_failure(failure, *weakening, quantiles);
 
   LoadingSpec loading;
   loading.preload_N = units::kN_to_N(experiment.preload_kN);

@@ -27,6 +27,9 @@ struct ModelParameters {
   double nu = 0.15;
   std::string weakening = "stiffness-reduction";
   std::string fragments = "next-smaller-sieve";
+  // false: no contact ever fails (the paper's stage 1 fits E with breakage switched off). Written to
+  // JSON only when false, so the keys and files of ordinary runs are what they were before it existed.
+  bool breakage = true;
 
   // Throws std::invalid_argument naming the parameter, its value and the range expected.
   void validate() const;

@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "calib/calibration.hpp"
+#include "calib/paper_procedure.hpp"
+#include "calib/sqlite_handle.hpp"
 #include "calib/synthetic_lab.hpp"
 
 #include "tests/test_paths.hpp"
@@ -75,6 +77,61 @@ TEST_CASE("a parameter the data cannot see is reported as not identifiable", "[f
   CHECK(fit.json["warnings"].dump().find("sigma_w_MPa is not identifiable from these data: changing it by") != std::string::npos);
   CHECK(fit.json["warnings"].dump().find("changes no residual at all") != std::string::npos);
   // (E is only weakly seen below 1.2 kN, where seating dominates; the test makes no claim on it.)
+}
+
+TEST_CASE("m from seed scatter interpolates log(sd) in m and says when the spread lies outside", "[fit][paper]") {
+  const std::vector<double> m{2.0, 4.0, 8.0}, sd{0.8, 0.2, 0.1};
+  // log 0.4 lies halfway between log 0.8 and log 0.2.
+  CHECK(ugm::m_for_scatter(m, sd, 0.4).estimate == Approx(3.0));
+  CHECK(ugm::m_for_scatter(m, sd, 0.2).estimate == Approx(4.0));
+  CHECK(ugm::m_for_scatter({8.0, 2.0, 4.0}, {0.1, 0.8, 0.2}, 0.4).estimate == Approx(3.0));  // order does not matter
+  const ugm::MFromScatter wide = ugm::m_for_scatter(m, sd, 1.5);
+  CHECK(wide.below);
+  CHECK(wide.estimate == 2.0);
+  const ugm::MFromScatter narrow = ugm::m_for_scatter(m, sd, 0.05);
+  CHECK(narrow.above);
+  CHECK(narrow.estimate == 8.0);
+}
+
+TEST_CASE("the paper's staged procedure fits E without breakage, then sigma_w and Cw, then reports m", "[fit][paper][slow]") {
+  const fs::path dir = scratch("paper");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.E_GPa = 30.0;
+  truth.parameters.sigma_w_MPa = 220.0;
+  truth.parameters.cw = 0.5;
+  truth.run.cache_dir = dir / "cache";
+  ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
+  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+
+  ugm::PaperProcedureSpec spec;
+  spec.base.seeds = 4;
+  spec.base.max_evals = 25;
+  spec.base.run.cache_dir = dir / "cache";
+  spec.initial_part_kN = 3.0;
+  spec.m_candidates = {2.0, 6.0};
+  const ugm::FitResult fit = ugm::run_paper_procedure(dir / "runs.sqlite", data, spec);
+  INFO(fit.json["parameters"].dump());
+  REQUIRE(fit.json["stages"].size() == 3);
+  // Stage 1 ran with breakage off and stopped at the end of the initial part.
+  ugm::SqliteConnection db(dir / "runs.sqlite", ugm::SqliteConnection::Mode::read_only);
+  ugm::Statement q = db.prepare(
+      "SELECT count(*), max(n_fractured), max(peak_force_kN) FROM runs WHERE status = 'done' AND parameters_json LIKE '%\"breakage\":false%'");
+  REQUIRE(q.step());
+  CHECK(q.integer(0) >= 4);
+  CHECK(q.integer(1) == 0);
+  CHECK(q.real(2) < 3.5);
+  // E came from stage 1 alone, and the joint interval at the staged answer covers the truth.
+  CHECK(fit.json["parameters"]["E_GPa"]["value"].get<double>() == fit.json["stages"][0]["parameters"]["E_GPa"]["value"].get<double>());
+  const auto& E = fit.json["parameters"]["E_GPa"];
+  REQUIRE(E["identifiable"].get<bool>());
+  CHECK(E["ci95"][0].get<double>() <= 30.0);
+  CHECK(E["ci95"][1].get<double>() >= 30.0);
+  // The m stage simulated K seeds at each candidate and set their Bg scatter against the measured one.
+  const auto& m = fit.json["m_from_seed_scatter"];
+  REQUIRE(m["candidates"].size() == 2);
+  for (const auto& c : m["candidates"]) CHECK(c["run_ids"].size() == 4);
+  CHECK(m["measured_bg_sd_percent"].get<double>() > 0.0);
+  CHECK(fit.json["parameters"]["m"]["value"].get<double>() == 3.87);  // the set keeps the m its sigma_w was fitted at
 }
 
 TEST_CASE("a fit refuses bad input before any simulation", "[fit]") {
