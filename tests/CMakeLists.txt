@@ -114,6 +114,12 @@ add_test(NAME cli.fit_rejects_zero_seeds
   COMMAND ${expect} 1 "--seeds 0: expected K >= 1" ${cli} fit --experiment ${handmade} --seeds 0 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*unknown.*another model" ${cli} fit --experiment ${handmade} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_unknown_procedure
+  COMMAND ${expect} 1 "--procedure 'staged': unknown; expected joint or paper" ${cli} fit --experiment ${handmade} --procedure staged --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_paper_rejects_fit_list
+  COMMAND ${expect} 1 "--procedure paper fits E_GPa, then sigma_w_MPa and cw" ${cli} fit --experiment ${handmade} --procedure paper --fit E --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_paper_rejects_initial_part_beyond_pmax
+  COMMAND ${expect} 1 "--initial-part-kN 90: expected a force between the preload" ${cli} fit --experiment ${handmade} --procedure paper --initial-part-kN 90 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.simulate_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} simulate --experiment ${mini} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME fit.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_resume_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/fit_resume)
