@@ -10,5 +10,7 @@ add_executable(ugmcalib
   command_synth.cpp
   command_experiments.cpp
   command_runs.cpp
-  command_fit.cpp)
+  command_fit.cpp
+  command_validate.cpp
+  command_scatter.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -15,5 +15,7 @@ void add_synth_command(CLI::App& app);
 void add_experiments_command(CLI::App& app);
 void add_runs_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_validate_command(CLI::App& app);
+void add_scatter_command(CLI::App& app);
 
 }  // namespace ugm::apps

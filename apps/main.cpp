@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   ugm::apps::add_synth_command(app);
   ugm::apps::add_runs_command(app);
   ugm::apps::add_fit_command(app);
+  ugm::apps::add_validate_command(app);
+  ugm::apps::add_scatter_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

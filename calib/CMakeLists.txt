@@ -11,5 +11,7 @@ add_library(ugm_calib
   run_queries.cpp
   objective.cpp
   calibration.cpp
-  paper_procedure.cpp)
+  paper_procedure.cpp
+  validation.cpp
+  seed_scatter.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

@@ -51,8 +51,8 @@ class SeedEvaluator {
  public:
   SeedEvaluator(std::filesystem::path db, const Experiment& e, const FitSpec& spec) : db_(std::move(db)), experiment_(e), spec_(spec) {
     const int cores = std::max(1u, std::thread::hardware_concurrency());
+    cores_ = cores;
     parallel_ = spec.parallel_seeds > 0 ? spec.parallel_seeds : std::min(cores, spec.seeds);
-    threads_per_run_ = std::max(1, cores / parallel_);
   }
 
   struct Point {
@@ -62,20 +62,29 @@ class SeedEvaluator {
   };
 
   Point evaluate(const ModelParameters& p) const {
+    std::vector<SeedPair> pairs;
+    for (int k = 1; k <= spec_.seeds; ++k) pairs.push_back({static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(k)});
+    return evaluate(p, pairs);
+  }
+
+  Point evaluate(const ModelParameters& p, const std::vector<SeedPair>& pairs) const {
     Point out;
-    out.runs.resize(static_cast<std::size_t>(spec_.seeds));
+    const int count = static_cast<int>(pairs.size());
+    out.runs.resize(pairs.size());
     out.run_ids.resize(out.runs.size());
     std::vector<char> reused(out.runs.size(), 0);
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel_));
+    const int parallel = std::max(1, std::min(parallel_, count));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel));
     std::vector<std::thread> workers;
-    for (int w = 0; w < parallel_; ++w)
+    for (int w = 0; w < parallel; ++w)
       workers.emplace_back([&, w] {
         try {
           RunDatabase db(db_);
-          for (int k = w; k < spec_.seeds; k += parallel_) {
+          for (int k = w; k < count; k += parallel) {
             RunOptions o = spec_.run;
-            o.packing_seed = o.strength_seed = static_cast<std::uint64_t>(k + 1);
-            o.threads = threads_per_run_;
+            o.packing_seed = pairs[static_cast<std::size_t>(k)].packing;
+            o.strength_seed = pairs[static_cast<std::size_t>(k)].strength;
+            o.threads = std::max(1, cores_ / parallel);
             RecordedRun r = simulate_recorded(db, experiment_, p, o);
             out.runs[k] = std::move(r.result);
             out.run_ids[k] = r.run_id;
@@ -96,7 +105,7 @@ class SeedEvaluator {
   std::filesystem::path db_;
   const Experiment& experiment_;
   const FitSpec& spec_;
-  int parallel_ = 1, threads_per_run_ = 1;
+  int parallel_ = 1, cores_ = 1;
 };
 
 // A point's identity for the memo: every fittable value and whether contacts may fail.
@@ -462,6 +471,16 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
 SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec) {
   SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters);
+  return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
+}
+
+SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds) {
+  FitSpec spec;
+  spec.seeds = static_cast<int>(pairs.size());
+  spec.run = run;
+  spec.parallel_seeds = parallel_seeds;
+  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters, pairs);
   return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
 }
 

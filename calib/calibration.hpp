@@ -78,6 +78,12 @@ struct SeedRuns {
 };
 SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec);
+// Any list of (packing, strength) seed pairs, the same way (validation and scatter studies).
+struct SeedPair {
+  std::uint64_t packing, strength;
+};
+SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0);
 
 // Reads a fit result file (or any file with a `parameters` object of the same form) into model
 // parameters; refuses a file from another model (weakening or fragment variant, or parameter set).

@@ -122,4 +122,18 @@ add_test(NAME cli.fit_paper_rejects_initial_part_beyond_pmax
   COMMAND ${expect} 1 "--initial-part-kN 90: expected a force between the preload" ${cli} fit --experiment ${handmade} --procedure paper --initial-part-kN 90 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.simulate_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} simulate --experiment ${mini} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME validate.repeat_simulates_nothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush ${CMAKE_CURRENT_BINARY_DIR}/validate_work)
+add_test(NAME cli.validate_rejects_zero_seeds
+  COMMAND ${expect} 1 "--seeds 0: expected K >= 1" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --seeds 0 --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
+add_test(NAME cli.validate_rejects_no_measurements
+  COMMAND ${expect} 1 "mini_equal: no repetitions" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${mini} --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
+add_test(NAME cli.validate_rejects_other_model
+  COMMAND ${expect} 1 "other_model.json.*another model" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
+add_test(NAME scatter.study_and_reuse
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scatter_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush ${CMAKE_CURRENT_BINARY_DIR}/scatter_work)
+add_test(NAME cli.scatter_rejects_one_seed
+  COMMAND ${expect} 1 "--seeds 1: a scatter needs at least 2 seeds" ${cli} scatter --experiment ${handmade} --seeds 1 --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
+add_test(NAME cli.scatter_rejects_unknown_vary
+  COMMAND ${expect} 1 "--vary 'weather': expected strength, packing or both" ${cli} scatter --experiment ${handmade} --vary weather --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
 add_test(NAME fit.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_resume_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/fit_resume)

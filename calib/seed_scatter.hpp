@@ -1,0 +1,37 @@
+#pragma once
+// How the random seeds scatter a test's answer (`ugmcalib scatter`, the paper's Fig. 13b study):
+// N seed pairs at each Weibull modulus m, the mean and spread of Bg, the spread of the force at
+// reference compressions, and the measured repetitions' spread beside them.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/calibration.hpp"
+
+namespace ugm {
+
+struct ScatterSpec {
+  int seeds = 8;
+  std::string vary = "both";        // strength: packing seed 1, strength 1..N; packing: the reverse; both: (k, k)
+  std::vector<double> m_values;     // empty: the parameter set's own m
+  RunOptions run;
+  int parallel_seeds = 0;
+  void validate() const;            // throws on N < 2, an unknown `vary`, m <= 0
+};
+
+std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds);
+
+struct ScatterStudy {
+  nlohmann::ordered_json json;
+  int simulated = 0, reused = 0;
+  std::vector<std::int64_t> run_ids;
+};
+
+ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+                                const ScatterSpec& spec, const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace ugm

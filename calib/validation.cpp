@@ -1,0 +1,251 @@
+#include "calib/validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <stdexcept>
+
+#include "calib/measured_band.hpp"
+#include "core/number_text.hpp"
+#include "core/units.hpp"
+
+namespace ugm {
+
+namespace {
+
+struct Stats {
+  double mean = 0.0, sd = 0.0, min = 0.0, max = 0.0;
+  std::size_t n = 0;
+};
+
+Stats stats_of(const std::vector<double>& v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.sd = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  return s;
+}
+
+// The simulated loading branch as (compression, force), up to the first unloading point.
+void loading_path(const RunResult& r, std::vector<double>& u, std::vector<double>& f) {
+  u.clear(), f.clear();
+  for (const CurvePoint& p : r.compression.curve) {
+    if (p.unloading) break;
+    u.push_back(p.compression_m), f.push_back(p.force_N);
+  }
+}
+
+struct Metrics {
+  double bg_percent = 0.0, compression_at_peak_mm = 0.0;
+};
+
+Metrics mean_metrics(const std::vector<RunResult>& runs) {
+  Metrics m;
+  for (const RunResult& r : runs) m.bg_percent += r.bg_percent, m.compression_at_peak_mm += units::m_to_mm(r.compression.compression_at_peak_m);
+  m.bg_percent /= double(runs.size()), m.compression_at_peak_mm /= double(runs.size());
+  return m;
+}
+
+}  // namespace
+
+ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file) {
+  parameters_from_fit_file(file);  // refuses a file of another model first
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ParameterUncertainty u;
+  for (const auto& [name, p] : j["parameters"].items()) {
+    if (!p.is_object() || !p.value("fitted", false)) continue;
+    if (p.contains("stderr") && p["stderr"].is_number()) {
+      u.names.push_back(name);
+      u.stderrs.push_back(p["stderr"].get<double>());
+    } else {
+      u.not_propagated.push_back(name);
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(u.names.size());
+  u.covariance = Eigen::MatrixXd::Zero(n, n);
+  std::vector<std::string> corr_names;
+  if (j.contains("correlation") && j["correlation"].contains("names")) corr_names = j["correlation"]["names"].get<std::vector<std::string>>();
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      double rho = a == b ? 1.0 : 0.0;
+      const auto ia = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(a)]);
+      const auto ib = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(b)]);
+      if (a != b && ia != corr_names.end() && ib != corr_names.end()) {
+        const auto& cell = j["correlation"]["matrix"][static_cast<std::size_t>(ia - corr_names.begin())][static_cast<std::size_t>(ib - corr_names.begin())];
+        if (cell.is_number()) rho = cell.get<double>();
+      }
+      u.covariance(a, b) = rho * u.stderrs[static_cast<std::size_t>(a)] * u.stderrs[static_cast<std::size_t>(b)];
+    }
+  return u;
+}
+
+void ValidationSpec::validate() const {
+  if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per experiment");
+}
+
+double MisfitTest::z() const {
+  const double var = seed_sd_of_mean * seed_sd_of_mean + measured_sd_of_mean * measured_sd_of_mean + parameter_sd * parameter_sd;
+  return var > 0.0 ? (simulated - measured) / std::sqrt(var) : (simulated == measured ? 0.0 : HUGE_VAL);
+}
+
+nlohmann::ordered_json MisfitTest::to_json() const {
+  const double zz = z();
+  return {{"simulated", simulated},
+          {"measured", measured},
+          {"seed_sd_of_mean", seed_sd_of_mean},
+          {"measured_sd_of_mean", measured_sd_of_mean},
+          {"parameter_sd", parameter_sd},
+          {"z", std::isfinite(zz) ? nlohmann::ordered_json(zz) : nlohmann::ordered_json(nullptr)},
+          {"explained", explained()}};
+}
+
+CurveComparison compare_curves(const Experiment& experiment, const std::vector<RunResult>& seeds) {
+  const MeasuredBand band = measured_band(experiment);
+  std::size_t all = 0;
+  for (const BandPoint& p : band.points) all = std::max(all, p.count);
+  std::vector<std::vector<double>> u(seeds.size()), f(seeds.size());
+  for (std::size_t k = 0; k < seeds.size(); ++k) loading_path(seeds[k], u[k], f[k]);
+  CurveComparison c;
+  double sum_sq = 0.0, sum = 0.0;
+  std::size_t inside = 0;
+  for (const BandPoint& p : band.points) {
+    if (p.count < all || p.compression_m <= 0.0) continue;  // where every repetition still is
+    double mean = 0.0;
+    bool everyone = true;
+    for (std::size_t k = 0; k < seeds.size() && everyone; ++k) {
+      const auto v = value_at_first_reach(u[k], f[k], p.compression_m);
+      if (v) mean += *v;
+      else everyone = false;
+    }
+    if (!everyone) continue;  // the simulated mean ends where its first seed reached Pmax
+    mean /= double(seeds.size());
+    const double e = 100.0 * (mean - p.mean_force_N) / p.mean_force_N;
+    sum_sq += e * e, sum += e, ++c.points;
+    if (std::abs(e) > std::abs(c.error_max_percent) || c.points == 1)
+      c.error_max_percent = e, c.error_max_at_mm = units::m_to_mm(p.compression_m), c.error_max_at_force_kN = units::N_to_kN(p.mean_force_N);
+    inside += mean >= p.min_force_N && mean <= p.max_force_N;
+    c.compared_up_to_mm = units::m_to_mm(p.compression_m);
+    c.compression_mm.push_back(units::m_to_mm(p.compression_m));
+    c.simulated_mean_kN.push_back(units::N_to_kN(mean));
+    c.measured_mean_kN.push_back(units::N_to_kN(p.mean_force_N));
+    c.measured_min_kN.push_back(units::N_to_kN(p.min_force_N));
+    c.measured_max_kN.push_back(units::N_to_kN(p.max_force_N));
+  }
+  if (c.points > 0) {
+    c.error_rms_percent = std::sqrt(sum_sq / double(c.points));
+    c.error_mean_signed_percent = sum / double(c.points);
+    c.inside_band_percent = 100.0 * double(inside) / double(c.points);
+  }
+  return c;
+}
+
+ExperimentValidation validate_experiment(const std::filesystem::path& database, const Experiment& experiment,
+                                         const ModelParameters& parameters, const ParameterUncertainty& uncertainty,
+                                         const ValidationSpec& spec, const std::function<void(const std::string&)>& progress) {
+  spec.validate();
+  if (!experiment.has_measurements())
+    throw std::invalid_argument(experiment.id + ": no repetitions, so nothing to validate against (" + experiment.definition_file.string() + ")");
+  std::vector<double> meas_bg, meas_peak;
+  for (const Repetition& r : experiment.repetitions) {
+    if (r.bg_percent) meas_bg.push_back(*r.bg_percent);
+    if (r.has_curve()) meas_peak.push_back(units::m_to_mm(r.compression_at_peak_m()));
+  }
+  if (meas_peak.empty()) throw std::invalid_argument(experiment.id + ": no measured curve to validate against");
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<SeedPair> pairs;
+  for (int k = 1; k <= spec.seeds; ++k) pairs.push_back({static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(k)});
+
+  ExperimentValidation out;
+  if (progress) progress(experiment.id + ": " + std::to_string(spec.seeds) + " seeds at the fitted parameters");
+  SeedRuns base = simulate_seed_pairs(database, experiment, parameters, pairs, spec.run, spec.parallel_seeds);
+  out.simulated += base.simulated, out.reused += base.reused;
+  std::vector<std::int64_t> run_ids = base.run_ids;
+  const Metrics at = mean_metrics(base.runs);
+
+  // Forward differences at +1 standard error (common random numbers: the same seeds), through
+  // the covariance: var = g^T C g.
+  Eigen::VectorXd g_bg = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(uncertainty.names.size()));
+  Eigen::VectorXd g_peak = g_bg;
+  nlohmann::ordered_json sensitivities = nlohmann::ordered_json::array();
+  if (spec.propagate)
+    for (std::size_t i = 0; i < uncertainty.names.size(); ++i) {
+      ModelParameters shifted = parameters;
+      const double step = uncertainty.stderrs[i];
+      parameter_value(shifted, uncertainty.names[i]) += step;
+      try {
+        shifted.validate();
+      } catch (const std::invalid_argument&) {
+        parameter_value(shifted, uncertainty.names[i]) -= 2 * step;  // e.g. Cw + se beyond 1: step down instead
+      }
+      const double h = parameter_value(shifted, uncertainty.names[i]) - parameter_value(parameters, uncertainty.names[i]);
+      if (progress) progress(experiment.id + ": " + uncertainty.names[i] + " " + number_text(h) + " (propagating its uncertainty)");
+      SeedRuns moved = simulate_seed_pairs(database, experiment, shifted, pairs, spec.run, spec.parallel_seeds);
+      out.simulated += moved.simulated, out.reused += moved.reused;
+      run_ids.insert(run_ids.end(), moved.run_ids.begin(), moved.run_ids.end());
+      const Metrics m = mean_metrics(moved.runs);
+      g_bg(static_cast<Eigen::Index>(i)) = (m.bg_percent - at.bg_percent) / h;
+      g_peak(static_cast<Eigen::Index>(i)) = (m.compression_at_peak_mm - at.compression_at_peak_mm) / h;
+      sensitivities.push_back({{"parameter", uncertainty.names[i]}, {"step", h},
+                               {"d_bg_percent", g_bg(static_cast<Eigen::Index>(i))},
+                               {"d_compression_at_pmax_mm", g_peak(static_cast<Eigen::Index>(i))}});
+    }
+
+  std::vector<double> sim_bg, sim_peak;
+  for (const RunResult& r : base.runs) sim_bg.push_back(r.bg_percent), sim_peak.push_back(units::m_to_mm(r.compression.compression_at_peak_m));
+  const Stats sb = stats_of(sim_bg), sp = stats_of(sim_peak), mb = stats_of(meas_bg), mp = stats_of(meas_peak);
+  MisfitTest bg{sb.mean, mb.mean, sb.sd / std::sqrt(double(sb.n)), mb.n ? mb.sd / std::sqrt(double(mb.n)) : 0.0,
+                std::sqrt(std::max(0.0, double(g_bg.transpose() * uncertainty.covariance * g_bg)))};
+  MisfitTest peak{sp.mean, mp.mean, sp.sd / std::sqrt(double(sp.n)), mp.sd / std::sqrt(double(mp.n)),
+                  std::sqrt(std::max(0.0, double(g_peak.transpose() * uncertainty.covariance * g_peak)))};
+  out.curve = compare_curves(experiment, base.runs);
+  out.runs = std::move(base.runs);
+
+  nlohmann::ordered_json j;
+  j["id"] = experiment.id;
+  j["seeds"] = spec.seeds;
+  j["curve_error_max_percent"] = out.curve.error_max_percent;
+  j["curve_error_max_at_mm"] = out.curve.error_max_at_mm;
+  j["curve_error_max_at_force_kN"] = out.curve.error_max_at_force_kN;
+  j["curve_error_rms_percent"] = out.curve.error_rms_percent;
+  j["curve_error_mean_signed_percent"] = out.curve.error_mean_signed_percent;
+  j["inside_band_percent"] = out.curve.inside_band_percent;
+  j["curve_compared_up_to_mm"] = out.curve.compared_up_to_mm;
+  j["curve_points"] = out.curve.points;
+  j["bg_sim_mean_percent"] = sb.mean;
+  j["bg_sim_min_percent"] = sb.min;
+  j["bg_sim_max_percent"] = sb.max;
+  j["bg_sim_sd_percent"] = sb.sd;
+  j["bg_meas_mean_percent"] = mb.mean;
+  j["bg_meas_min_percent"] = mb.min;
+  j["bg_meas_max_percent"] = mb.max;
+  j["bg_meas_sd_percent"] = mb.sd;
+  j["compression_at_pmax_sim_mean_mm"] = sp.mean;
+  j["compression_at_pmax_sim_min_mm"] = sp.min;
+  j["compression_at_pmax_sim_max_mm"] = sp.max;
+  j["compression_at_pmax_meas_mean_mm"] = mp.mean;
+  j["compression_at_pmax_meas_min_mm"] = mp.min;
+  j["compression_at_pmax_meas_max_mm"] = mp.max;
+  j["misfit"] = {{"bg_percent", bg.to_json()}, {"compression_at_pmax_mm", peak.to_json()},
+                 {"rule", "explained when |simulated - measured| <= 2 sqrt(seed var / K + measured var / n + g^T C g), g the forward "
+                          "differences at +1 se of each propagated parameter, C their covariance from the fit file"},
+                 {"propagated", spec.propagate ? nlohmann::ordered_json(uncertainty.names) : nlohmann::ordered_json::array()},
+                 {"not_propagated", spec.propagate ? nlohmann::ordered_json(uncertainty.not_propagated)
+                                                   : nlohmann::ordered_json("all (--no-propagate)")},
+                 {"sensitivities", sensitivities}};
+  j["runs_simulated"] = out.simulated;
+  j["runs_reused"] = out.reused;
+  j["run_ids"] = run_ids;
+  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.json = j;
+  return out;
+}
+
+}  // namespace ugm

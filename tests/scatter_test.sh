@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# `ugmcalib scatter` on a small experiment: one row per m with the Bg spread of N seeds, the
+# measured spread beside it, a plot; asked again it simulates nothing.
+# usage: scatter_test.sh UGMCALIB MINI_CRUSH_EXPERIMENT WORK_DIR
+set -u
+cli=$1; mini=$2; work=$3
+rm -rf "$work"; mkdir -p "$work"; cd "$work" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+"$cli" synth --experiment "$mini" --out data --repetitions 2 --cache cache --quiet >/dev/null || fail "synth"
+args=(scatter --experiment data --seeds 3 --m 2,6 --vary strength --cache cache --db runs.sqlite --out out --quiet)
+"$cli" "${args[@]}" > first.txt || fail "scatter"
+[ -s out/scatter_mini_crush.json ] && [ -s out/scatter_mini_crush.png ] || fail "no result file or plot"
+grep -q "6 DEM runs simulated, 0 reused" first.txt || fail "expected 6 runs (2 m x 3 seeds): $(tail -1 first.txt)"
+n=$(grep -c '"bg_sd_ratio_first_to_this"' out/scatter_mini_crush.json)
+[ "$n" -eq 2 ] || fail "expected one row per m, found $n"
+# --vary strength keeps packing seed 1: every pair starts with 1.
+grep -A14 '"seed_pairs"' out/scatter_mini_crush.json | tr -d ' \n' | grep -q '\[\[1,1\],\[1,2\],\[1,3\]\]' || fail "seed pairs are not (1, k)"
+"$cli" "${args[@]}" > second.txt || fail "second scatter"
+grep -q "0 DEM runs simulated, 6 reused" second.txt || fail "a repeated scatter simulated again: $(tail -1 second.txt)"
+echo "scatter: $(sed -n 3,4p first.txt | tr -s ' ')"
