@@ -47,12 +47,14 @@ void draw_validation(const Experiment& e, const ExperimentValidation& v, const s
     std::snprintf(row, sizeof row, "simulated_mean,%.4f,%.4f,,\n", v.curve.compression_mm[k], v.curve.simulated_mean_kN[k]);
     figure.csv += row;
   }
-  for (std::size_t s = 0; s < v.runs.size(); ++s)
+  for (std::size_t s = 0; s < v.runs.size(); ++s) {
+    figure.csv += "\n";  // a blank line ends a gnuplot line: one curve per seed
     for (const CurvePoint& p : v.runs[s].compression.curve) {
       if (p.unloading) break;
       std::snprintf(row, sizeof row, "seed%zu,%.4f,%.4f,,\n", s + 1, units::m_to_mm(p.compression_m), units::N_to_kN(p.force_N));
       figure.csv += row;
     }
+  }
   const auto& j = v.json;
   char title[300];
   std::snprintf(title, sizeof title,
