@@ -20,6 +20,17 @@ using ugm::test::fixtures;
 
 fs::path scratch(const std::string& name) { return ugm::test::scratch("fit_" + name); }
 
+// Four synthetic repetitions of mini_crush at E 30 GPa, sigma_w 220 MPa, Cw 0.5 (not the defaults).
+ugm::Experiment mini_crush_data(const fs::path& dir) {
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.E_GPa = 30.0;
+  truth.parameters.sigma_w_MPa = 220.0;
+  truth.parameters.cw = 0.5;
+  truth.run.cache_dir = dir / "cache";
+  ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
+  return ugm::load_experiment((dir / "data").string());
+}
+
 }  // namespace
 
 TEST_CASE("first crossings of force levels ignore the drops after them", "[fit]") {
@@ -33,13 +44,7 @@ TEST_CASE("first crossings of force levels ignore the drops after them", "[fit]"
 
 TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][slow]") {
   const fs::path dir = scratch("recovery");
-  ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.E_GPa = 30.0;
-  truth.parameters.sigma_w_MPa = 220.0;
-  truth.parameters.cw = 0.5;
-  truth.run.cache_dir = dir / "cache";
-  ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
-  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+  const ugm::Experiment data = mini_crush_data(dir);
 
   ugm::FitSpec spec;
   spec.fit = {"E_GPa", "sigma_w_MPa", "cw"};  // start: the paper's 45 GPa, 300 MPa, 0.3
@@ -95,13 +100,7 @@ TEST_CASE("m from seed scatter interpolates log(sd) in m and says when the sprea
 
 TEST_CASE("the paper's staged procedure fits E without breakage, then sigma_w and Cw, then reports m", "[fit][paper][slow]") {
   const fs::path dir = scratch("paper");
-  ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.E_GPa = 30.0;
-  truth.parameters.sigma_w_MPa = 220.0;
-  truth.parameters.cw = 0.5;
-  truth.run.cache_dir = dir / "cache";
-  ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
-  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+  const ugm::Experiment data = mini_crush_data(dir);
 
   ugm::PaperProcedureSpec spec;
   spec.base.seeds = 4;
