@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
+#include "core/number_text.hpp"
 #include "core/seeded_random.hpp"
 #include "core/units.hpp"
 
@@ -196,7 +197,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
     if (hooks.message)
       hooks.message("repetition " + id + " of " + std::to_string(spec.packing_seeds.size()) + ": packing seed " +
                std::to_string(run.packing_seed) + ", strength seed " + std::to_string(run.strength_seed) + ", " +
-               std::to_string(specimen.mass_g) + " g");
+               number_text(specimen.mass_g) + " g");
     const RunResult result = simulate(specimen, spec.parameters, run, hooks);
 
     const LoadingCurve curve = loading_branch(result);
