@@ -201,9 +201,13 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
   std::vector<double> sim_bg, sim_peak;
   for (const RunResult& r : base.runs) sim_bg.push_back(r.bg_percent), sim_peak.push_back(units::m_to_mm(r.compression.compression_at_peak_m));
   const Stats sb = stats_of(sim_bg), sp = stats_of(sim_peak), mb = stats_of(meas_bg), mp = stats_of(meas_peak);
-  MisfitTest bg{sb.mean, mb.mean, sb.sd / std::sqrt(double(sb.n)), mb.n ? mb.sd / std::sqrt(double(mb.n)) : 0.0,
+  // One seed has no scatter of its own: a specimen of the model then scatters as the measured ones
+  // do (what a right model would give), so the verdict does not pretend a single run is exact.
+  const bool seed_scatter_known = spec.seeds > 1;
+  const double bg_seed_sd = seed_scatter_known ? sb.sd : mb.sd, peak_seed_sd = seed_scatter_known ? sp.sd : mp.sd;
+  MisfitTest bg{sb.mean, mb.mean, bg_seed_sd / std::sqrt(double(sb.n)), mb.n ? mb.sd / std::sqrt(double(mb.n)) : 0.0,
                 std::sqrt(std::max(0.0, double(g_bg.transpose() * uncertainty.covariance * g_bg)))};
-  MisfitTest peak{sp.mean, mp.mean, sp.sd / std::sqrt(double(sp.n)), mp.sd / std::sqrt(double(mp.n)),
+  MisfitTest peak{sp.mean, mp.mean, peak_seed_sd / std::sqrt(double(sp.n)), mp.sd / std::sqrt(double(mp.n)),
                   std::sqrt(std::max(0.0, double(g_peak.transpose() * uncertainty.covariance * g_peak)))};
   out.curve = compare_curves(experiment, base.runs);
   out.runs = std::move(base.runs);
@@ -234,6 +238,7 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
   j["compression_at_pmax_meas_min_mm"] = mp.min;
   j["compression_at_pmax_meas_max_mm"] = mp.max;
   j["misfit"] = {{"bg_percent", bg.to_json()}, {"compression_at_pmax_mm", peak.to_json()},
+                 {"seed_scatter", seed_scatter_known ? "from the K seeds" : "K = 1: taken as the measured repetitions' scatter"},
                  {"rule", "explained when |simulated - measured| <= 2 sqrt(seed var / K + measured var / n + g^T C g), g the forward "
                           "differences at +1 se of each propagated parameter, C their covariance from the fit file"},
                  {"propagated", spec.propagate ? nlohmann::ordered_json(uncertainty.names) : nlohmann::ordered_json::array()},
