@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <map>
@@ -67,8 +68,12 @@ class SeedEvaluator {
     return evaluate(p, pairs);
   }
 
-  Point evaluate(const ModelParameters& p, const std::vector<SeedPair>& pairs) const {
+  // `finished`, when given, hears of each run as it lands (from the worker threads, one at a time).
+  Point evaluate(const ModelParameters& p, const std::vector<SeedPair>& pairs,
+                 const std::function<void(const std::string&)>& finished = {}) const {
     Point out;
+    std::mutex say;
+    int landed = 0;
     const int count = static_cast<int>(pairs.size());
     out.runs.resize(pairs.size());
     out.run_ids.resize(out.runs.size());
@@ -86,6 +91,15 @@ class SeedEvaluator {
             o.strength_seed = pairs[static_cast<std::size_t>(k)].strength;
             o.threads = std::max(1, cores_ / parallel);
             RecordedRun r = simulate_recorded(db, experiment_, p, o);
+            if (finished) {
+              const std::lock_guard<std::mutex> lock(say);
+              char line[200];
+              std::snprintf(line, sizeof line, "  seed (%llu, %llu) %s, %d of %d: Bg %.2f %%, %.2f mm at Pmax, %.0f s",
+                            static_cast<unsigned long long>(o.packing_seed), static_cast<unsigned long long>(o.strength_seed),
+                            r.reused ? "from the database" : "simulated", ++landed, count, r.result.bg_percent,
+                            1e3 * r.result.compression.compression_at_peak_m, r.reused ? 0.0 : r.result.wall_s);
+              finished(line);
+            }
             out.runs[k] = std::move(r.result);
             out.run_ids[k] = r.run_id;
             reused[k] = r.reused;
@@ -475,12 +489,13 @@ SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment&
 }
 
 SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
-                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds) {
+                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds,
+                             const std::function<void(const std::string&)>& finished) {
   FitSpec spec;
   spec.seeds = static_cast<int>(pairs.size());
   spec.run = run;
   spec.parallel_seeds = parallel_seeds;
-  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters, pairs);
+  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters, pairs, finished);
   return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
 }
 

@@ -83,7 +83,8 @@ struct SeedPair {
   std::uint64_t packing, strength;
 };
 SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
-                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0);
+                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0,
+                             const std::function<void(const std::string&)>& finished = {});  // a line per landed run
 
 // Reads a fit result file (or any file with a `parameters` object of the same form) into model
 // parameters; refuses a file from another model (weakening or fragment variant, or parameter set).

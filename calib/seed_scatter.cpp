@@ -73,7 +73,7 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
     ModelParameters p = parameters;
     p.m = m;
     if (progress) progress(experiment.id + ": m " + number_text(m) + ", " + std::to_string(spec.seeds) + " seeds (" + spec.vary + ")");
-    const SeedRuns runs = simulate_seed_pairs(database, experiment, p, pairs, spec.run, spec.parallel_seeds);
+    const SeedRuns runs = simulate_seed_pairs(database, experiment, p, pairs, spec.run, spec.parallel_seeds, progress);
     out.simulated += runs.simulated, out.reused += runs.reused;
     out.run_ids.insert(out.run_ids.end(), runs.run_ids.begin(), runs.run_ids.end());
     if (reference_mm.empty()) {

@@ -165,7 +165,7 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
 
   ExperimentValidation out;
   if (progress) progress(experiment.id + ": " + std::to_string(spec.seeds) + " seeds at the fitted parameters");
-  SeedRuns base = simulate_seed_pairs(database, experiment, parameters, pairs, spec.run, spec.parallel_seeds);
+  SeedRuns base = simulate_seed_pairs(database, experiment, parameters, pairs, spec.run, spec.parallel_seeds, progress);
   out.simulated += base.simulated, out.reused += base.reused;
   std::vector<std::int64_t> run_ids = base.run_ids;
   const Metrics at = mean_metrics(base.runs);
@@ -187,7 +187,7 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
       }
       const double h = parameter_value(shifted, uncertainty.names[i]) - parameter_value(parameters, uncertainty.names[i]);
       if (progress) progress(experiment.id + ": " + uncertainty.names[i] + " " + number_text(h) + " (propagating its uncertainty)");
-      SeedRuns moved = simulate_seed_pairs(database, experiment, shifted, pairs, spec.run, spec.parallel_seeds);
+      SeedRuns moved = simulate_seed_pairs(database, experiment, shifted, pairs, spec.run, spec.parallel_seeds, progress);
       out.simulated += moved.simulated, out.reused += moved.reused;
       run_ids.insert(run_ids.end(), moved.run_ids.begin(), moved.run_ids.end());
       const Metrics m = mean_metrics(moved.runs);
