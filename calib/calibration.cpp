@@ -17,6 +17,7 @@
 #include <numeric>
 #include <thread>
 
+#include "calib/measured_band.hpp"
 #include "calib/recorded_simulation.hpp"
 #include "core/build_version.hpp"
 #include "core/number_text.hpp"
@@ -413,10 +414,8 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   // Seed scatter at the optimum beside the experimental scatter.
   std::vector<double> bg_seeds;
   for (const RunResult& r : at_best.point.runs) bg_seeds.push_back(r.bg_percent);
-  const double bg_seed_mean = std::accumulate(bg_seeds.begin(), bg_seeds.end(), 0.0) / double(bg_seeds.size());
-  double bg_seed_var = 0.0;
-  for (double b : bg_seeds) bg_seed_var += (b - bg_seed_mean) * (b - bg_seed_mean);
-  const double bg_seed_sd = bg_seeds.size() > 1 ? std::sqrt(bg_seed_var / double(bg_seeds.size() - 1)) : 0.0;
+  const BgSpread bg_at_optimum = bg_spread(bg_seeds);
+  const double bg_seed_mean = bg_at_optimum.mean_percent, bg_seed_sd = bg_at_optimum.stddev_percent;
   nlohmann::ordered_json level_scatter = nlohmann::ordered_json::array();
   for (std::size_t l = 0; l < targets.levels_N.size(); ++l) {
     std::vector<double> u;

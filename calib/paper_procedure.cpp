@@ -10,20 +10,13 @@
 #include <set>
 #include <stdexcept>
 
+#include "calib/measured_band.hpp"
 #include "calib/run_database.hpp"
 #include "core/number_text.hpp"
 
 namespace ugm {
 
 namespace {
-
-double sample_sd(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  return std::sqrt(ss / double(v.size() - 1));
-}
 
 // Stage 2 compares the curve above the initial part: 8 levels from there to 95 % of the way to Pmax.
 std::vector<double> upper_level_fractions(const Experiment& e, double initial_part_kN) {
@@ -152,8 +145,9 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
     std::vector<double> bg;
     for (const RunResult& r : runs.runs) bg.push_back(r.bg_percent);
     for (std::int64_t id : runs.run_ids) db.link_study_run(study, id, "m-scan"), all_runs.insert(id);
-    seed_sd.push_back(sample_sd(bg));
-    seed_mean.push_back(std::accumulate(bg.begin(), bg.end(), 0.0) / double(bg.size()));
+    const BgSpread spread = bg_spread(bg);
+    seed_sd.push_back(spread.stddev_percent);
+    seed_mean.push_back(spread.mean_percent);
     table.push_back({{"m", p.m}, {"bg_mean_percent", seed_mean.back()}, {"bg_seed_sd_percent", seed_sd.back()},
                      {"bg_min_percent", *std::min_element(bg.begin(), bg.end())}, {"bg_max_percent", *std::max_element(bg.begin(), bg.end())},
                      {"run_ids", runs.run_ids}});

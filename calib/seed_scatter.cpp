@@ -15,12 +15,9 @@ namespace {
 
 nlohmann::ordered_json spread_json(const std::vector<double>& v) {
   if (v.empty()) return nullptr;
-  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
-  return {{"mean", mean}, {"sd", v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0}, {"min", lo}, {"max", hi}, {"range", hi - lo},
-          {"count", v.size()}};
+  const BgSpread b = bg_spread(v);  // mean, sample sd, min, max of any quantity
+  return {{"mean", b.mean_percent}, {"sd", b.stddev_percent}, {"min", b.min_percent}, {"max", b.max_percent},
+          {"range", b.max_percent - b.min_percent}, {"count", b.count}};
 }
 
 std::vector<double> loading_force_at(const std::vector<RunResult>& runs, double compression_m) {

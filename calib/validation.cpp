@@ -20,17 +20,10 @@ struct Stats {
   std::size_t n = 0;
 };
 
+// Mean, sample sd, min and max: bg_spread's, for any quantity.
 Stats stats_of(const std::vector<double>& v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - s.mean) * (x - s.mean);
-  s.sd = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0;
-  s.min = *std::min_element(v.begin(), v.end());
-  s.max = *std::max_element(v.begin(), v.end());
-  return s;
+  const BgSpread b = bg_spread(v);
+  return {b.mean_percent, b.stddev_percent, b.min_percent, b.max_percent, b.count};
 }
 
 // The simulated loading branch as (compression, force), up to the first unloading point.
