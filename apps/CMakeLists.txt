@@ -5,6 +5,7 @@ add_executable(ugmcalib
   command_simulate.cpp
   run_outputs.cpp
   command_report.cpp
+  command_report_reproduction.cpp
   gnuplot_figure.cpp
   model_options.cpp
   command_synth.cpp

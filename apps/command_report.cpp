@@ -14,6 +14,7 @@
 #include "apps/commands.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "apps/run_outputs.hpp"
+#include "calib/paper_findings.hpp"
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
 #include "core/simulation.hpp"
@@ -29,18 +30,6 @@ struct ReportOptions {
   std::string out = "results";
   RunOptions run;
 };
-
-// Largest drop of the force between consecutive loading records: the size of a breakage "jump".
-double largest_jump_kN(const RunResult& r) {
-  double jump = 0.0;
-  for (std::size_t k = 1; k < r.compression.curve.size(); ++k) {
-    const auto& a = r.compression.curve[k - 1];
-    const auto& b = r.compression.curve[k];
-    if (b.unloading) break;
-    jump = std::max(jump, a.force_N - b.force_N);
-  }
-  return jump / 1e3;
-}
 
 std::string fmt(const char* format, double value) {
   char text[64];
@@ -106,7 +95,7 @@ void run(const ReportOptions& o) {
     md << "| " << id << " | " << r.n_particles << " | " << fmt("%.4f", r.porosity) << " | "
        << fmt("%.3f", r.deposition_friction) << " | " << fmt("%.2f", r.bg_percent) << " | " << r.n_fractured << " | "
        << fmt("%.2f", r.compression.peak_force_N / 1e3) << " | " << fmt("%.2f", 1e3 * r.compression.compression_at_peak_m)
-       << " | " << fmt("%.2f", largest_jump_kN(r)) << " | " << fmt("%.2e", r.compression.max_inertial_number) << " | "
+       << " | " << fmt("%.2f", largest_load_drop_kN(r.compression)) << " | " << fmt("%.2e", r.compression.max_inertial_number) << " | "
        << fmt("%.3g", r.compression.time_step_s) << " | " << r.compression.steps << " | " << fmt("%.1f", r.wall_s)
        << " | " << fmt("%.3g", r.particle_steps_per_s) << " |\n";
   }
@@ -142,9 +131,9 @@ void run(const ReportOptions& o) {
     md << "| dense breaks much less than single size (35 kN) | Bg " << fmt("%.2f", bg("dense_35kN")) << " % vs "
        << fmt("%.2f", bg("single_35kN")) << " % | " << (bg("dense_35kN") < 0.7 * bg("single_35kN") ? "yes" : "no") << " |\n";
     md << "| jumps about 4 kN for single size, much smaller for dense | largest drop single_35kN "
-       << fmt("%.2f", largest_jump_kN(results.at("single_35kN"))) << " kN, dense_35kN "
-       << fmt("%.2f", largest_jump_kN(results.at("dense_35kN"))) << " kN | "
-       << (largest_jump_kN(results.at("dense_35kN")) < largest_jump_kN(results.at("single_35kN")) ? "yes" : "no") << " |\n";
+       << fmt("%.2f", largest_load_drop_kN(results.at("single_35kN").compression)) << " kN, dense_35kN "
+       << fmt("%.2f", largest_load_drop_kN(results.at("dense_35kN").compression)) << " kN | "
+       << (largest_load_drop_kN(results.at("dense_35kN").compression) < largest_load_drop_kN(results.at("single_35kN").compression) ? "yes" : "no") << " |\n";
     md << "| fractured particles mostly near the top | upper half of the specimen: single_35kN "
        << fmt("%.0f", top_share("single_35kN")) << " %, dense_50kN " << fmt("%.0f", top_share("dense_50kN")) << " % | "
        << (top_share("single_35kN") > 50 && top_share("dense_50kN") > 50 ? "yes" : "no") << " |\n";
@@ -176,6 +165,7 @@ void add_report_command(CLI::App& app) {
   sims->add_option("--strength-seed", o->run.strength_seed)->capture_default_str();
   sims->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   sims->callback([o] { run(*o); });
+  add_reproduction_report(*report);
 }
 
 }  // namespace ugm::apps

@@ -13,5 +13,6 @@ add_library(ugm_calib
   calibration.cpp
   paper_procedure.cpp
   validation.cpp
-  seed_scatter.cpp)
+  seed_scatter.cpp
+  paper_findings.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

@@ -16,7 +16,8 @@ add_executable(ugm_unit_tests
   test_experiment_data.cpp
   test_synthetic_lab.cpp
   test_run_database.cpp
-  test_calibration.cpp)
+  test_calibration.cpp
+  test_paper_findings.cpp)
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
@@ -137,3 +138,13 @@ add_test(NAME cli.scatter_rejects_one_seed
 add_test(NAME cli.scatter_rejects_unknown_vary
   COMMAND ${expect} 1 "--vary 'weather': expected strength, packing or both" ${cli} scatter --experiment ${handmade} --vary weather --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
 add_test(NAME fit.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_resume_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/fit_resume)
+add_test(NAME report.reproduction_rows_figures_reuse
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments ${CMAKE_CURRENT_BINARY_DIR}/reproduction_work)
+add_test(NAME cli.report_reproduction_rejects_one_sensitivity_seed
+  COMMAND ${expect} 1 "--sensitivity-seeds 1: at least 2 expected" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --sensitivity-seeds 1 --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
+add_test(NAME cli.report_reproduction_rejects_no_measurements
+  COMMAND ${expect} 1 "mini_equal: no repetitions" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${mini} --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
+add_test(NAME cli.report_reproduction_rejects_fit_of_absent_experiment
+  COMMAND ${expect} 1 "fitted on '.*', which is not among the report's experiments" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${CMAKE_SOURCE_DIR}/experiments/single_20kN --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
+add_test(NAME cli.report_reproduction_rejects_other_model
+  COMMAND ${expect} 1 "other_model.json.*another model" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
