@@ -6,6 +6,7 @@ add_executable(ugmcalib
   run_outputs.cpp
   command_report.cpp
   command_report_reproduction.cpp
+  reproduction_figures.cpp
   gnuplot_figure.cpp
   model_options.cpp
   command_synth.cpp

@@ -73,6 +73,8 @@ TEST_CASE("the breakage history of a run ends at its Bg and its size classes are
   REQUIRE(history.size() >= 2);
   CHECK(history.back().bg_percent == Approx(run.bg_percent).margin(1e-9));
   CHECK(history.front().bg_percent == 0.0);
+  // With one size class Bg is the fractured volume share, so it never falls. (With several classes
+  // Marsal's Bg can: a class that gained fragments and then breaks in turn loses its gain.)
   for (std::size_t k = 1; k < history.size(); ++k) {
     CHECK(history[k].force_kN > history[k - 1].force_kN);
     CHECK(history[k].bg_percent >= history[k - 1].bg_percent);
