@@ -79,28 +79,55 @@ class SeedEvaluator {
     out.runs.resize(pairs.size());
     out.run_ids.resize(out.runs.size());
     std::vector<char> reused(out.runs.size(), 0);
-    const int parallel = std::max(1, std::min(parallel_, count));
+    auto options_for = [&](int k) {
+      RunOptions o = spec_.run;
+      o.packing_seed = pairs[static_cast<std::size_t>(k)].packing;
+      o.strength_seed = pairs[static_cast<std::size_t>(k)].strength;
+      return o;
+    };
+    auto tell = [&](const RunOptions& o, const RecordedRun& r) {
+      if (!finished) return;
+      const std::lock_guard<std::mutex> lock(say);
+      char line[200];
+      std::snprintf(line, sizeof line, "  seed (%llu, %llu) %s, %d of %d: Bg %.2f %%, %.2f mm at Pmax, %.0f s",
+                    static_cast<unsigned long long>(o.packing_seed), static_cast<unsigned long long>(o.strength_seed),
+                    r.reused ? "from the database" : "simulated", ++landed, count, r.result.bg_percent,
+                    1e3 * r.result.compression.compression_at_peak_m, r.reused ? 0.0 : r.result.wall_s);
+      finished(line);
+    };
+    // Recorded runs are read first, so that the cores are shared among the runs still to simulate
+    // alone: a lone missing seed runs on every core, not on its share of K (the thread count does
+    // not change a result, decision 19).
+    std::vector<int> missing;
+    {
+      RunDatabase db(db_);
+      for (int k = 0; k < count; ++k) {
+        const RunOptions o = options_for(k);
+        if (const auto id = db.find_done(simulation_key(experiment_, p, o))) {
+          RecordedRun r{db.load_result(*id), *id, true};
+          tell(o, r);
+          out.runs[k] = std::move(r.result);
+          out.run_ids[k] = *id;
+          reused[k] = 1;
+        } else {
+          missing.push_back(k);
+        }
+      }
+    }
+    const int to_simulate = static_cast<int>(missing.size());
+    const int parallel = std::max(1, std::min(parallel_, to_simulate));
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel));
     std::vector<std::thread> workers;
-    for (int w = 0; w < parallel; ++w)
+    for (int w = 0; w < parallel && to_simulate > 0; ++w)
       workers.emplace_back([&, w] {
         try {
           RunDatabase db(db_);
-          for (int k = w; k < count; k += parallel) {
-            RunOptions o = spec_.run;
-            o.packing_seed = pairs[static_cast<std::size_t>(k)].packing;
-            o.strength_seed = pairs[static_cast<std::size_t>(k)].strength;
+          for (int j = w; j < to_simulate; j += parallel) {
+            const int k = missing[static_cast<std::size_t>(j)];
+            RunOptions o = options_for(k);
             o.threads = std::max(1, cores_ / parallel);
             RecordedRun r = simulate_recorded(db, experiment_, p, o);
-            if (finished) {
-              const std::lock_guard<std::mutex> lock(say);
-              char line[200];
-              std::snprintf(line, sizeof line, "  seed (%llu, %llu) %s, %d of %d: Bg %.2f %%, %.2f mm at Pmax, %.0f s",
-                            static_cast<unsigned long long>(o.packing_seed), static_cast<unsigned long long>(o.strength_seed),
-                            r.reused ? "from the database" : "simulated", ++landed, count, r.result.bg_percent,
-                            1e3 * r.result.compression.compression_at_peak_m, r.reused ? 0.0 : r.result.wall_s);
-              finished(line);
-            }
+            tell(o, r);
             out.runs[k] = std::move(r.result);
             out.run_ids[k] = r.run_id;
             reused[k] = r.reused;
