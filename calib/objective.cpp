@@ -49,15 +49,17 @@ std::optional<double> first_crossing(const std::vector<double>& u, const std::ve
   return value_at_first_reach(f, u, level);  // the compression where the force first reaches the level
 }
 
-std::optional<double> first_crossing(const RunResult& run, double level) {
+std::optional<double> first_crossing(const CompressionOutcome& test, double level) {
   std::vector<double> u, f;
-  for (const CurvePoint& p : run.compression.curve) {
+  for (const CurvePoint& p : test.curve) {
     if (p.unloading) break;
     u.push_back(p.compression_m);
     f.push_back(p.force_N);
   }
   return first_crossing(u, f, level);
 }
+
+std::optional<double> first_crossing(const RunResult& run, double level) { return first_crossing(run.compression, level); }
 
 double simulated_compression_at(const RunResult& run, double level) {
   return first_crossing(run, level).value_or(run.compression.compression_at_peak_m);

@@ -58,6 +58,7 @@ MeasuredTargets measured_targets(const Experiment& experiment, const ObjectiveSp
 
 // The compression at which a curve (compression, force) first reaches `level_N`, interpolated.
 std::optional<double> first_crossing(const std::vector<double>& compression_m, const std::vector<double>& force_N, double level_N);
+std::optional<double> first_crossing(const CompressionOutcome& test, double level_N);  // on the loading path
 std::optional<double> first_crossing(const RunResult& run, double level_N);
 // A simulated test stops at Pmax, so every level below it is crossed; a level it does not reach
 // counts at the compression of its peak.

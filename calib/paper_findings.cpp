@@ -1,5 +1,7 @@
 #include "calib/paper_findings.hpp"
 
+#include "calib/objective.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,17 +28,6 @@ SieveSet sieves_of(const Experiment& experiment) {
   return SieveSet(openings_m);
 }
 
-// Compression at the first loading record where the force reaches `force_N` (linear between records).
-double compression_at_force(const CompressionOutcome& test, double force_N) {
-  for (std::size_t k = 1; k < test.curve.size(); ++k) {
-    const CurvePoint& a = test.curve[k - 1];
-    const CurvePoint& b = test.curve[k];
-    if (b.unloading) break;
-    if (b.force_N >= force_N && a.force_N < force_N)
-      return a.compression_m + (force_N - a.force_N) / (b.force_N - a.force_N) * (b.compression_m - a.compression_m);
-  }
-  return not_a_number;
-}
 }  // namespace
 
 double largest_load_drop_kN(const CompressionOutcome& test) {
@@ -160,11 +151,11 @@ FractureDistribution fracture_distribution(const Experiment& experiment, const s
 }
 
 double initial_secant_stiffness(const CompressionOutcome& test, double force_N) {
-  return force_N / compression_at_force(test, force_N);
+  return force_N / first_crossing(test, force_N).value_or(not_a_number);
 }
 
 double upper_secant_stiffness(const CompressionOutcome& test, double from_force_N) {
-  const double u_from = compression_at_force(test, from_force_N);
+  const double u_from = first_crossing(test, from_force_N).value_or(not_a_number);
   const double u_peak = test.compression_at_peak_m;
   if (!(u_peak > u_from)) return not_a_number;
   return (test.peak_force_N - from_force_N) / (u_peak - u_from);
