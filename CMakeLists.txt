@@ -12,6 +12,19 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Checks, not the default build (neither runs in CI's time budget; README says how to run them).
+# UGM_SANITIZE: every target with AddressSanitizer and UndefinedBehaviorSanitizer, for the tests.
+# UGM_FUZZ (clang): the libFuzzer target of the data readers, bench/fuzz; scripts/fuzz.sh runs it.
+option(UGM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UGM_FUZZ "Build the libFuzzer target of the experiment loader (needs clang)" OFF)
+if(UGM_SANITIZE OR UGM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(UGM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzer in every library it calls
+endif()
+
 # Every dependency is a Debian 12 package installed by scripts/setup.sh.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

@@ -8,6 +8,7 @@ add_executable(ugmcalib
   command_report_reproduction.cpp
   reproduction_figures.cpp
   gnuplot_figure.cpp
+  experiment_loading.cpp
   model_options.cpp
   command_synth.cpp
   command_experiments.cpp

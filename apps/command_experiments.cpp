@@ -11,9 +11,11 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "calib/measured_band.hpp"
 #include "core/experiment.hpp"
+#include "core/input_file.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {
@@ -43,22 +45,34 @@ struct ListOptions {
 void list(const ListOptions& o) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(o.root)) throw std::invalid_argument("experiments list: no folder '" + o.root + "'");
+  // An entry that cannot even be looked at (a symlink loop, no permission) is reported and
+  // counted; the others are still listed.
   std::vector<fs::path> folders;
-  for (const auto& entry : fs::directory_iterator(o.root))
-    if (fs::exists(entry.path() / "experiment.json")) folders.push_back(entry.path());
+  int failures = 0;
+  std::error_code error;
+  for (fs::directory_iterator it(o.root, error), end; !error && it != end; it.increment(error)) {
+    std::error_code entry_error;
+    const bool has_definition = fs::exists(it->path() / "experiment.json", entry_error);
+    if (entry_error) {
+      ++failures;
+      std::cerr << "ugmcalib: error: " << it->path().string() << ": cannot be read (" << entry_error.message() << "); skipped\n";
+    } else if (has_definition) {
+      folders.push_back(it->path());
+    }
+  }
+  if (error) throw std::invalid_argument("experiments list: folder '" + o.root + "' cannot be read (" + error.message() + ")");
   std::sort(folders.begin(), folders.end());
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  int failures = 0;
   if (!o.json) std::printf("%-14s %-24s %8s %5s  %s\n", "id", "gradation (DEM)", "Pmax kN", "reps", "provenance");
   for (const auto& folder : folders) {
     try {
-      const Experiment e = load_experiment(folder.string());
+      const Experiment e = load_experiment_and_warn(folder.string());
       if (o.json)
         rows.push_back({{"id", e.id}, {"gradation", gradation_text(e)}, {"pmax_kN", e.pmax_kN},
                         {"repetitions", e.repetitions.size()}, {"provenance", e.provenance_kind}});
       else
         std::printf("%-14s %-24s %8.1f %5zu  %s\n", e.id.c_str(), gradation_text(e).c_str(), e.pmax_kN, e.repetitions.size(),
-                    e.provenance_kind.c_str());
+                    printable(e.provenance_kind).c_str());
     } catch (const std::exception& error) {
       ++failures;
       std::cerr << "ugmcalib: error: " << error.what() << "\n";
@@ -88,27 +102,31 @@ void draw_band(const Experiment& e, const MeasuredBand& band, const std::filesys
                   units::N_to_kN(p.min_force_N), units::N_to_kN(p.max_force_N));
     figure.csv += row;
   }
+  // A repetition's id is text from someone else's file: it reaches the script only as a quoted
+  // title, and the CSV keys its rows by position, so no id can collide with "band" or break a row.
   std::string series;
-  for (const Repetition& r : e.repetitions) {
+  for (std::size_t i = 0; i < e.repetitions.size(); ++i) {
+    const Repetition& r = e.repetitions[i];
     if (!r.has_curve()) continue;
+    const std::string key = "repetition_" + std::to_string(i + 1);
     for (std::size_t k = 0; k < r.force_N.size(); ++k) {
-      std::snprintf(row, sizeof row, "%s,%.4f,%.4f,,\n", r.id.c_str(), units::m_to_mm(r.compression_m[k]), units::N_to_kN(r.force_N[k]));
+      std::snprintf(row, sizeof row, "%s,%.4f,%.4f,,\n", key.c_str(), units::m_to_mm(r.compression_m[k]), units::N_to_kN(r.force_N[k]));
       figure.csv += row;
     }
-    char title[96];
-    std::snprintf(title, sizeof title, "%s (Bg %.2f %%)", r.id.c_str(), r.bg_percent.value_or(NAN));
-    series += ", \\\n  '' using 2:(strcol(1) eq '" + r.id + "' ? $3 : NaN) with lines lw 1 title '" + title + "'";
+    char bg[48];
+    std::snprintf(bg, sizeof bg, " (Bg %.2f %%)", r.bg_percent.value_or(NAN));
+    series += ", \\\n  '' using 2:(strcol(1) eq '" + key + "' ? $3 : NaN) with lines lw 1 title " + gnuplot_string(r.id + bg);
   }
-  figure.script_body = "set title '" + e.id + ": measured repetitions and their band (compliance-corrected)' noenhanced\n"
+  figure.script_body = "set title " + gnuplot_string(e.id + ": measured repetitions and their band (compliance-corrected)") + " noenhanced\n"
                        "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
-                       "plot '" + figure.name + ".csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
+                       "plot " + gnuplot_string(figure.name + ".csv") + " using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
                        "with filledcurves fs transparent solid 0.25 lc rgb '#4060a0' title 'min-max band', \\\n"
                        "  '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2 lc rgb '#203060' title 'mean'" + series + "\n";
   draw(figure, png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path());
 }
 
 void show(const ShowOptions& o) {
-  const Experiment e = load_experiment(o.experiment, o.root);
+  const Experiment e = load_experiment_and_warn(o.experiment, o.root);
   const MeasuredBand band = measured_band(e);
   if (o.json) {
     nlohmann::ordered_json reps = nlohmann::ordered_json::array();
@@ -135,12 +153,12 @@ void show(const ShowOptions& o) {
     std::cout << out.dump(2) << "\n";
   } else {
     std::printf("%s: %s\n  provenance %s; %s; %.1f g; Pmax %.1f kN; machine compliance %.3g mm/N\n", e.id.c_str(),
-                e.description.c_str(), e.provenance_kind.c_str(), gradation_text(e).c_str(), e.mass_g, e.pmax_kN,
+                printable(e.description).c_str(), printable(e.provenance_kind).c_str(), gradation_text(e).c_str(), e.mass_g, e.pmax_kN,
                 e.machine_compliance_mm_per_N);
     if (e.repetitions.empty()) std::printf("  no repetitions: a definition to simulate, not data to fit\n");
     else std::printf("\n  %-6s %9s %9s %8s %9s %13s %8s\n", "rep", "mass g", "porosity", "Bg %", "peak kN", "u at peak mm", "rows");
     for (const Repetition& r : e.repetitions)
-      std::printf("  %-6s %9.1f %9s %8s %9.2f %13.3f %8zu\n", r.id.c_str(), r.specimen_mass_g.value_or(e.mass_g),
+      std::printf("  %-6s %9.1f %9s %8s %9.2f %13.3f %8zu\n", printable(r.id).c_str(), r.specimen_mass_g.value_or(e.mass_g),
                   r.initial_porosity ? std::to_string(*r.initial_porosity).substr(0, 5).c_str() : "-",
                   r.bg_percent ? std::to_string(*r.bg_percent).substr(0, 5).c_str() : "-", units::N_to_kN(r.peak_force_N()),
                   units::m_to_mm(r.compression_at_peak_m()), r.force_N.size());

@@ -12,6 +12,8 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "calib/calibration.hpp"
 #include "calib/measured_band.hpp"
@@ -84,16 +86,16 @@ void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::pa
     }
     char title[96];
     std::snprintf(title, sizeof title, "fitted, seed %zu (Bg %.2f %%)", k + 1, r.best_runs[k].bg_percent);
-    series += ", \\\n  '' using 2:(strcol(1) eq '" + id + "' ? $3 : NaN) with lines lw 1.5 title '" + title + "'";
+    series += ", \\\n  '' using 2:(strcol(1) eq '" + id + "' ? $3 : NaN) with lines lw 1.5 title " + gnuplot_string(title);
   }
   const auto& p = r.json["parameters"];
   char title[256];
   std::snprintf(title, sizeof title, "%s fit: E %.1f GPa, sigma_w %.0f MPa, Cw %.3f; Bg measured %.2f %%, simulated %.2f %%", e.id.c_str(),
                 p["E_GPa"]["value"].get<double>(), p["sigma_w_MPa"]["value"].get<double>(), p["cw"]["value"].get<double>(),
                 r.targets.bg_mean_percent, r.json["seed_scatter_at_optimum"]["bg_mean_percent"].get<double>());
-  figure.script_body = std::string("set title '") + title + "' noenhanced\n"
+  figure.script_body = "set title " + gnuplot_string(title) + " noenhanced\n"
                        "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
-                       "plot '" + figure.name + ".csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
+                       "plot " + gnuplot_string(figure.name + ".csv") + " using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
                        "with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max band', \\\n"
                        "  '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2.5 lc rgb 'black' title 'measured mean'" + series + "\n";
   draw(figure, dir);
@@ -101,7 +103,7 @@ void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::pa
 
 void run(FitOptions o) {
   // Everything is checked before the first simulation.
-  const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
   FitSpec spec = o.spec;
   if (!o.params.empty()) spec.start = parameters_from_fit_file(o.params);
   spec.fit.clear();
@@ -161,6 +163,8 @@ void run(FitOptions o) {
                    f.max_evaluations, f.objective, f.best_objective, best.c_str(), f.elapsed_s, per_eval * remaining);
     };
   }
+  require_writable_folder(o.out);  // before the first simulation, not after the last
+  check_run_options(spec.run);
   const FitResult result =
       o.procedure == "paper" ? run_paper_procedure(db, experiment, paper, progress) : run_fit(db, experiment, spec, progress);
 
@@ -227,7 +231,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");
   cmd->add_option("--global-algorithm", o->spec.global_algorithm, "direct-l or crs2")->capture_default_str();
   cmd->add_option("--max-evals", o->spec.max_evals, "most objective evaluations (each K simulations)")->capture_default_str();
-  cmd->add_option("--threads", o->spec.parallel_seeds, "seeds simulated at once (0: one per core)")->capture_default_str();
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of fit_<experiment>.json and its plot")->capture_default_str();

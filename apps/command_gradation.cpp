@@ -15,6 +15,7 @@
 #include "apps/commands.hpp"
 #include "core/number_distribution.hpp"
 #include "core/sieve_analysis.hpp"
+#include "core/number_text.hpp"
 #include "core/units.hpp"
 #include "core/volume_gradation.hpp"
 
@@ -53,13 +54,16 @@ VolumeGradation gradation_from(const GradationOptions& o) {
 
 void run(const GradationOptions& o) {
   const VolumeGradation gradation = gradation_from(o);
-  if (!(o.mass_g > 0.0)) throw std::invalid_argument("--mass-g: expected a positive mass in g, got " + std::to_string(o.mass_g));
+  if (!(o.mass_g > 0.0 && std::isfinite(o.mass_g))) throw std::invalid_argument("--mass-g: expected a positive mass in g, got " + number_text(o.mass_g));
   if (!(o.density_kg_m3 > 0.0)) throw std::invalid_argument("--density-kg-m3: expected a positive density, got " + std::to_string(o.density_kg_m3));
   const SizeSampling sampling = o.sampling == "independent" ? SizeSampling::independent : SizeSampling::stratified;
 
   const NumberDistribution distribution(gradation);
   const double solid_volume_m3 = units::g_to_kg(o.mass_g) / o.density_kg_m3;
   const std::size_t count = particle_count_for_solid_volume(distribution, solid_volume_m3);
+  if (count > max_dem_particles)
+    throw std::invalid_argument("--mass-g " + number_text(o.mass_g) + ": about " + number_text(static_cast<double>(count), 3) + " particles; at most " +
+                                std::to_string(max_dem_particles) + " can be drawn (a smaller mass, or coarser sizes)");
   SeededRandom random(o.seed);
   const std::vector<double> diameters = sample_diameters(distribution, count, random, sampling);
   const double drawn_volume_m3 = std::accumulate(diameters.begin(), diameters.end(), 0.0,

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "apps/run_outputs.hpp"
 #include "calib/paper_findings.hpp"
@@ -42,7 +43,7 @@ void run(const ReportOptions& o) {
   std::map<std::string, RunResult> results;
   std::map<std::string, double> specimen_height_mm;
   for (const std::string& id : o.experiments) {
-    const Experiment experiment = load_experiment(id, o.experiments_root);
+    const Experiment experiment = load_experiment_and_warn(id, o.experiments_root);
     std::cerr << "simulating " << id << "\n";
     SimulationHooks hooks;
     hooks.message = [](const std::string& line) { std::cerr << line << "\n"; };
@@ -51,7 +52,7 @@ void run(const ReportOptions& o) {
     };
     RunResult r = simulate(experiment, ModelParameters{}, o.run, hooks);
     std::cerr << "\n";
-    write_run_outputs(out / ("simulate_" + id), r);
+    write_run_outputs(out / ("simulate_" + experiment.id), r);  // the loaded id is a safe file name; the argument may be a path
     specimen_height_mm[id] = units::m_to_mm(r.compression.preload_head_z_m);
     results.emplace(id, std::move(r));
   }
@@ -77,7 +78,7 @@ void run(const ReportOptions& o) {
                      "set xlabel 'compression u_z (mm)'\nset ylabel 'head force P_z (kN)'\nset key left top\nplot ";
   for (std::size_t e = 0; e < o.experiments.size(); ++e)
     plot += std::string(e ? ", " : "") + "'all_curves.csv' using " + std::to_string(2 * e + 1) + ":" +
-            std::to_string(2 * e + 2) + " with lines lw 2 title '" + o.experiments[e] + "'";
+            std::to_string(2 * e + 2) + " with lines lw 2 title " + gnuplot_string(o.experiments[e]);
   plot += "\n";
   draw({"all_curves", csv.str(), plot}, out);
 

@@ -19,6 +19,8 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/reproduction_figures.hpp"
 #include "calib/paper_findings.hpp"
 #include "calib/run_database.hpp"
@@ -63,6 +65,8 @@ void run(const ReproductionOptions& o) {
   scatter_spec.run.cache_dir = o.cache;
   scatter_spec.parallel_seeds = o.parallel;
   scatter_spec.validate();
+  check_run_options(scatter_spec.run);
+  require_writable_folder(o.out);
   if (o.m_values.size() < 2) throw std::invalid_argument("--m: at least two values expected, to compare their scatter");
 
   // Everything is read and checked before the first simulation.
@@ -71,7 +75,7 @@ void run(const ReproductionOptions& o) {
   const std::string fitted_id = fit.value("experiment", "");
   std::vector<Experiment> experiments;
   for (const auto& id : o.experiments) {
-    experiments.push_back(load_experiment(id, o.experiments_root));
+    experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
     if (!experiments.back().has_measurements())
       throw std::invalid_argument(experiments.back().id + ": no repetitions, so nothing to compare with (" +
                                   experiments.back().definition_file.string() + ")");
@@ -141,7 +145,6 @@ void run(const ReproductionOptions& o) {
   std::vector<Row> rows;
   {
     std::string text;
-    bool holds = true;
     for (const char* name : {"E_GPa", "sigma_w_MPa", "cw"}) {
       const auto& p = fit["parameters"][name];
       text += std::string(text.empty() ? "" : "; ") + name + " " + fmt("%.3g", p["value"].get<double>());
@@ -149,14 +152,15 @@ void run(const ReproductionOptions& o) {
       else text += " (not identifiable)";
     }
     const double paper[] = {45.0, 300.0, 0.3};
+    std::vector<ParameterAgainstPaper> against;
     int k = 0;
     for (const char* name : {"E_GPa", "sigma_w_MPa", "cw"}) {
       const auto& p = fit["parameters"][name];
-      if (p["ci95"].is_array()) holds = holds && p["ci95"][0].get<double>() <= paper[k] && paper[k] <= p["ci95"][1].get<double>();
-      ++k;
+      against.push_back({name, paper[k++], std::nullopt});
+      if (p["ci95"].is_array()) against.back().ci95 = std::pair{p["ci95"][0].get<double>(), p["ci95"][1].get<double>()};
     }
     rows.push_back({"Fitted on single_35kN: E = 45 GPa, sigma_w = 300 MPa, Cw = 0.3 (m = 3.87 fixed)", "fit on " + fitted_id + ": " + text,
-                    holds ? "yes (each interval holds the paper's value)" : "no"});
+                    paper_values_verdict(against)});
   }
   {
     std::string text;
@@ -451,7 +455,7 @@ void add_reproduction_report(CLI::App& report) {
   c->add_option("--scatter-seeds", o->scatter_seeds, "strength seeds per m in the scatter study")->capture_default_str();
   c->add_option("--m", o->m_values, "Weibull moduli of the scatter study")->delimiter(',')->capture_default_str();
   c->add_flag("!--no-paper-rate", o->paper_rate, "skip the run at the experiment's own head speed (the inertial-number row)");
-  c->add_option("--threads", o->parallel, "seeds simulated at once (0: one per core)")->capture_default_str();
+  add_threads_option(*c, o->parallel, "seeds simulated at once (default: one per core)");
   c->add_option("--cache", o->cache, "packing cache folder")->capture_default_str();
   c->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   c->add_option("--out", o->out, "report folder")->capture_default_str();

@@ -96,7 +96,7 @@ void add_runs_command(CLI::App& app) {
   add_filter_options(*list, *lo);
   list->add_flag("--json", *list_json, "print a JSON array");
   list->callback([lo, list_json] {
-    RunDatabase db(existing_db(lo->db));
+    RunDatabase db(existing_db(lo->db), RunDatabase::Access::read_only);
     const auto rows = list_runs(db, lo->filter());
     if (*list_json) {
       nlohmann::ordered_json out = nlohmann::ordered_json::array();
@@ -115,7 +115,7 @@ void add_runs_command(CLI::App& app) {
   show->add_option("id", *show_id, "run id")->required();
   show->add_flag("--json", *show_json, "print one JSON object (with the whole curve)");
   show->callback([so, show_id, show_json] {
-    RunDatabase db(existing_db(so->db));
+    RunDatabase db(existing_db(so->db), RunDatabase::Access::read_only);
     RunFilter f;
     f.run_id = *show_id;
     const auto rows = list_runs(db, f);
@@ -148,7 +148,7 @@ void add_runs_command(CLI::App& app) {
   scatter->add_option("--at-mm", *at, "compressions where the force spread is given")->delimiter(',')->capture_default_str();
   scatter->add_flag("--json", *scatter_json, "print a JSON array");
   scatter->callback([sco, at, scatter_json] {
-    RunDatabase db(existing_db(sco->db));
+    RunDatabase db(existing_db(sco->db), RunDatabase::Access::read_only);
     RunFilter f = sco->filter();
     f.limit = 0;
     const auto groups = scatter_runs(db, f, *at);
@@ -177,7 +177,7 @@ void add_runs_command(CLI::App& app) {
   exp->add_option("--id", *export_id, "one run only");
   exp->add_option("--format", *format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
   exp->callback([eo, format, export_id] {
-    RunDatabase db(existing_db(eo->db));
+    RunDatabase db(existing_db(eo->db), RunDatabase::Access::read_only);
     RunFilter f = eo->filter();
     if (*export_id >= 0) f.run_id = *export_id;
     const auto rows = list_runs(db, f);
@@ -207,12 +207,15 @@ void add_runs_command(CLI::App& app) {
   auto qo = std::make_shared<std::string>();
   auto query = std::make_shared<std::string>();
   auto query_json = std::make_shared<bool>(false);
+  auto limits = std::make_shared<QueryLimits>();
   CLI::App* sql = cmd->add_subcommand("sql", "one read-only SELECT (anything that writes is refused)");
   add_db_option(*sql, *qo);
   sql->add_option("query", *query, "the SELECT statement")->required();
   sql->add_flag("--json", *query_json, "print rows as JSON objects");
-  sql->callback([qo, query, query_json] {
-    const QueryTable t = read_only_query(existing_db(*qo), *query);
+  sql->add_option("--timeout", limits->timeout_s, "stop the query after this many seconds")->capture_default_str()->check(CLI::PositiveNumber);
+  sql->add_option("--limit", limits->max_rows, "refuse a result of more rows than this")->capture_default_str()->check(CLI::PositiveNumber);
+  sql->callback([qo, query, query_json, limits] {
+    const QueryTable t = read_only_query(existing_db(*qo), *query, *limits);
     if (*query_json) {
       nlohmann::ordered_json out = nlohmann::ordered_json::array();
       for (const auto& row : t.rows) {

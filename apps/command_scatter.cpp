@@ -10,6 +10,8 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "calib/run_database.hpp"
 #include "calib/seed_scatter.hpp"
@@ -57,18 +59,21 @@ void draw_scatter(const nlohmann::ordered_json& j, const std::filesystem::path& 
                   meas["count"].get<std::size_t>(), meas["max"].get<double>());
     measured_lines += t;
   }
-  figure.script_body = "set title 'Seed scatter of Bg against the Weibull modulus m: " + j["experiment"].get<std::string>() + ", " +
-                       std::to_string(j["seeds"].get<int>()) + " seeds (" + j["vary"].get<std::string>() + ")' noenhanced\n" +
+  figure.script_body = "set title " + gnuplot_string("Seed scatter of Bg against the Weibull modulus m: " + j["experiment"].get<std::string>() + ", " +
+                       std::to_string(j["seeds"].get<int>()) + " seeds (" + j["vary"].get<std::string>() + ")") + " noenhanced\n" +
                        "set xlabel 'Weibull modulus m'\nset ylabel 'Bg (%)'\nset key left top\nset offsets 0.3, 0.3, 0, 0\n" + measured_lines +
-                       "plot '" + figure.name + ".csv' using 2:(strcol(1) eq 'seed' ? $3 : NaN) with points pt 7 ps 0.7 lc rgb '#a0a0c0' title 'one seed', \\\n"
+                       "plot " + gnuplot_string(figure.name + ".csv") + " using 2:(strcol(1) eq 'seed' ? $3 : NaN) with points pt 7 ps 0.7 lc rgb '#a0a0c0' title 'one seed', \\\n"
                        "  '' using 2:(strcol(1) eq 'summary' ? $3 : NaN):4:5 with yerrorbars pt 5 ps 1.2 lw 2 lc rgb '#2040a0' title 'mean, min-max'\n";
   draw(figure, dir);
 }
 
 void run(const ScatterOptions& o) {
   o.spec.validate();
-  const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
   const ModelParameters parameters = o.params.empty() ? ModelParameters{} : parameters_from_fit_file(o.params);
+  const std::filesystem::path dir = o.out;
+  require_writable_folder(dir);
+  check_run_options(o.spec.run);
   const std::filesystem::path db_path = default_run_database_path(o.db);
   RunDatabase db(db_path);
   const std::int64_t study = db.begin_study("scatter", experiment.id,
@@ -88,12 +93,16 @@ void run(const ScatterOptions& o) {
   j["study_id"] = study;
   j["code_version"] = build_version();
   j["physics_version"] = physics_version;
-  db.finish_study(study, "done", j);
-  const std::filesystem::path dir = o.out;
-  std::filesystem::create_directories(dir);
+  // The study is done only once its results are on disk: a failure to write them fails it.
   const std::filesystem::path file = dir / ("scatter_" + experiment.id + ".json");
-  write_file_atomically(file, j.dump(2) + "\n");
-  draw_scatter(j, dir);
+  try {
+    write_file_atomically(file, j.dump(2) + "\n");
+    draw_scatter(j, dir);
+  } catch (const std::exception& error) {
+    db.finish_study(study, "failed", {{"error", std::string("results not written: ") + error.what()}});
+    throw;
+  }
+  db.finish_study(study, "done", j);
   if (o.json) {
     std::cout << j.dump() << "\n";
     return;
@@ -129,7 +138,7 @@ void add_scatter_command(CLI::App& app) {
   cmd->add_option("--seeds", o->spec.seeds, "N seed pairs per m")->capture_default_str();
   cmd->add_option("--vary", o->spec.vary, "strength (packing seed 1), packing (strength seed 1) or both")->capture_default_str();
   cmd->add_option("--m", o->spec.m_values, "Weibull moduli, comma-separated (default: the parameter set's)")->delimiter(',');
-  cmd->add_option("--threads", o->spec.parallel_seeds, "seeds simulated at once (0: one per core)")->capture_default_str();
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of scatter_<experiment>.json and its plot")->capture_default_str();

@@ -12,11 +12,13 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/model_options.hpp"
 #include "apps/run_outputs.hpp"
 #include "calib/calibration.hpp"
 #include "calib/recorded_simulation.hpp"
 #include "core/simulation.hpp"
+#include "core/number_text.hpp"
 #include "core/units.hpp"
 #include "core/vtk_snapshot.hpp"
 
@@ -40,10 +42,11 @@ struct SimulateOptions {
 };
 
 void run(SimulateOptions o) {
-  const Experiment experiment = load_experiment(o.experiment, o.experiments_root);
+  const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
   if (!o.params.empty()) o.parameters = parameters_from_fit_file(o.params);
   o.parameters.validate();  // before any work
   if (o.speed_mm_per_s > 0.0) o.run.speed_mm_per_s = o.speed_mm_per_s;
+  check_run_options(o.run);  // before the database: a bad option leaves no row
   const std::filesystem::path out_dir = o.out;
   if (!o.out.empty()) std::filesystem::create_directories(out_dir);
 
@@ -100,12 +103,10 @@ void add_simulate_command(CLI::App& app) {
   add_model_parameter_options(*cmd, o->parameters);
   cmd->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
   cmd->add_option("--strength-seed", o->run.strength_seed, "seed of the particle strengths")->capture_default_str();
-  cmd->add_option("--speed-mm-per-s", o->speed_mm_per_s,
-                  "fixed head speed; default: controlled so the inertial number stays near " +
-                      std::to_string(ugm::default_target_inertial_number))
-      ->check(CLI::PositiveNumber);
+  add_speed_option(*cmd, o->speed_mm_per_s,
+                   "fixed head speed; default: controlled so the inertial number stays near " + number_text(ugm::default_target_inertial_number));
   cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
-  cmd->add_option("--threads", o->run.threads, "OpenMP threads (0: all)")->capture_default_str();
+  add_threads_option(*cmd, o->run.threads, "OpenMP threads (default: all)");
   cmd->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--out", o->out, "folder for curve.csv, fractures.csv, summary.json (and snapshots)");
   cmd->add_flag("--vtk", o->vtk, "write ParaView snapshots (.vtp) at the preload, each quarter of Pmax, the peak and the end");

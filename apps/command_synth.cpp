@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/model_options.hpp"
 #include "calib/synthetic_lab.hpp"
 
@@ -30,14 +31,14 @@ void run(SynthOptions o) {
   SynthSpec spec;
   Experiment definition;
   if (!o.regenerate.empty()) {
-    definition = load_experiment(o.regenerate, o.experiments_root);
+    definition = load_experiment_and_warn(o.regenerate, o.experiments_root);
     spec = synth_spec_from_provenance(definition);
     spec.run.cache_dir = o.spec.run.cache_dir;
     spec.run.threads = o.spec.run.threads;
   } else {
     if (o.experiment.empty()) throw std::invalid_argument("synth: give --experiment ID (a definition to simulate) or --regenerate DATASET");
     if (o.repetitions < 1) throw std::invalid_argument("synth: --repetitions " + std::to_string(o.repetitions) + "; expected at least 1");
-    definition = load_experiment(o.experiment, o.experiments_root);
+    definition = load_experiment_and_warn(o.experiment, o.experiments_root);
     spec = o.spec;
     const SynthSpec seeds = default_synth_spec(o.repetitions);
     spec.packing_seeds = o.packing_seeds.empty() ? seeds.packing_seeds : o.packing_seeds;
@@ -78,7 +79,7 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--balance-resolution-g", lab.balance_resolution_g, "rounding of the sieve masses")->capture_default_str();
   cmd->add_option("--sieving-loss-max-percent", lab.sieving_loss_max_percent, "largest share of the mass lost in sieving")->capture_default_str();
   cmd->add_option("--mass-spread-g", lab.mass_spread_g, "specimen masses are nominal +- this")->capture_default_str();
-  cmd->add_option("--threads", o->spec.run.threads, "OpenMP threads (0: all)")->capture_default_str();
+  add_threads_option(*cmd, o->spec.run.threads, "OpenMP threads (default: all)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->callback([o] { run(*o); });

@@ -12,10 +12,13 @@
 #include <numeric>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
+#include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "calib/run_database.hpp"
 #include "calib/validation.hpp"
 #include "core/atomic_file.hpp"
+#include "core/safe_file_stem.hpp"
 #include "core/build_version.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
@@ -62,9 +65,9 @@ void draw_validation(const Experiment& e, const ExperimentValidation& v, const s
                 e.id.c_str(), j["curve_error_max_percent"].get<double>(), j["curve_error_rms_percent"].get<double>(),
                 j["inside_band_percent"].get<double>(), j["bg_sim_mean_percent"].get<double>(), j["bg_sim_min_percent"].get<double>(),
                 j["bg_sim_max_percent"].get<double>(), j["bg_meas_mean_percent"].get<double>());
-  figure.script_body = std::string("set title '") + title + "' noenhanced font 'Sans,9'\n" +
+  figure.script_body = "set title " + gnuplot_string(title) + " noenhanced font 'Sans,9'\n" +
                        "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
-                       "plot '" + figure.name + ".csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
+                       "plot " + gnuplot_string(figure.name + ".csv") + " using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
                        "with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max band', \\\n"
                        "  '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2.5 lc rgb 'black' title 'measured mean', \\\n"
                        "  '' using 2:(strcol(1) eq 'simulated_mean' ? $3 : NaN) with lines lw 2.5 dt 2 lc rgb '#c03030' title 'simulated mean (" +
@@ -82,11 +85,15 @@ void run(const ValidateOptions& o) {
   const ParameterUncertainty uncertainty = parameter_uncertainty_from_fit_file(o.params);
   std::vector<Experiment> experiments;
   for (const auto& id : o.experiments) {
-    experiments.push_back(load_experiment(id, o.experiments_root));
+    experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
     if (!experiments.back().has_measurements())
       throw std::invalid_argument(experiments.back().id + ": no repetitions, so nothing to validate against (" +
                                   experiments.back().definition_file.string() + ")");
   }
+  if (!is_safe_file_stem(o.name)) throw std::invalid_argument("--name '" + o.name + "': expected " + safe_file_stem_rule);
+  const std::filesystem::path dir = o.out;
+  require_writable_folder(dir);
+  check_run_options(o.spec.run);
   const std::filesystem::path db_path = default_run_database_path(o.db);
   RunDatabase db(db_path);
   const nlohmann::ordered_json arguments = {{"params", o.params}, {"experiments", o.experiments}, {"seeds", spec.seeds}, {"propagate", spec.propagate}};
@@ -129,12 +136,15 @@ void run(const ValidateOptions& o) {
   out["database"] = db_path.string();
   out["code_version"] = build_version();
   out["physics_version"] = physics_version;
+  // The study is done only once its results are on disk: a failure to write them fails it.
+  try {
+    write_file_atomically(dir / (o.name + ".json"), out.dump(2) + "\n");
+    for (std::size_t k = 0; k < experiments.size(); ++k) draw_validation(experiments[k], results[k], dir, o.name);
+  } catch (const std::exception& error) {
+    db.finish_study(study, "failed", {{"error", std::string("results not written: ") + error.what()}});
+    throw;
+  }
   db.finish_study(study, "done", out);
-
-  const std::filesystem::path dir = o.out;
-  std::filesystem::create_directories(dir);
-  write_file_atomically(dir / (o.name + ".json"), out.dump(2) + "\n");
-  for (std::size_t k = 0; k < experiments.size(); ++k) draw_validation(experiments[k], results[k], dir, o.name);
   if (o.json) {
     std::cout << out.dump() << "\n";
     return;
@@ -175,7 +185,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs per experiment")->capture_default_str();
   cmd->add_flag("--no-propagate", o->no_propagate, "skip the +1 se runs that carry the fit's parameter uncertainty into the verdict");
-  cmd->add_option("--threads", o->spec.parallel_seeds, "seeds simulated at once (0: one per core)")->capture_default_str();
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of the validation file and plots")->capture_default_str();

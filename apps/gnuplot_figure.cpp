@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/atomic_file.hpp"
+#include "core/safe_file_stem.hpp"
 
 namespace ugm::apps {
 
@@ -15,7 +16,21 @@ std::string shell_quote(const std::string& text) {
 }
 }  // namespace
 
+std::string gnuplot_string(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\'') quoted += "\u2019";
+    else if (byte < 0x20 || byte == 0x7f) quoted += '?';
+    else quoted += c;
+  }
+  return quoted + "'";
+}
+
 std::filesystem::path draw(const GnuplotFigure& figure, const std::filesystem::path& directory) {
+  // The name is part of the script (output, data file, a comment line), so it must be a plain stem.
+  if (!is_safe_file_stem(figure.name))
+    throw std::invalid_argument("figure name \"" + figure.name.substr(0, 120) + "\": expected " + safe_file_stem_rule);
   std::filesystem::create_directories(directory);
   const std::string csv_name = figure.name + ".csv";
   const std::string png_name = figure.name + ".png";
@@ -24,7 +39,7 @@ std::filesystem::path draw(const GnuplotFigure& figure, const std::filesystem::p
   const std::string script =
       "# Draws " + png_name + " from " + csv_name + "; edit and run `gnuplot " + script_name + "`.\n"
       "set terminal pngcairo size 1000,700 enhanced font 'Sans,11'\n"
-      "set output '" + png_name + "'\n"
+      "set output " + gnuplot_string(png_name) + "\n"
       "set datafile separator ','\n"
       "set key autotitle columnhead noenhanced\n"
       "set grid\n" +

@@ -2,9 +2,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <thread>
 
+#include "core/atomic_file.hpp"
 #include "core/model_registry.hpp"
+#include "core/number_text.hpp"
 
 namespace ugm::apps {
 
@@ -23,6 +29,46 @@ void add_model_parameter_options(CLI::App& cmd, ModelParameters& p) {
   cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + weakenings)->capture_default_str();
   cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + fragments)->capture_default_str();
   cmd.add_flag("!--no-breakage", p.breakage, "no contact ever fails (E alone shapes the curve)");
+}
+
+void add_threads_option(CLI::App& cmd, int& threads, const std::string& description) {
+  cmd.add_option("--threads", threads, description)
+      ->transform(CLI::Validator(
+          [](std::string& text) -> std::string {
+            long long n = 0;
+            std::size_t used = 0;
+            try {
+              n = std::stoll(text, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used != text.size() || text.empty() || n < 1) return "value " + text.substr(0, 40) + ": expected a whole number of threads >= 1";
+            const long long hardware = std::max(1u, std::thread::hardware_concurrency());
+            if (n > hardware) {
+              std::fprintf(stderr, "ugmcalib: warning: --threads %lld is more than the %lld hardware threads; using %lld\n", n, hardware, hardware);
+              text = std::to_string(hardware);
+            }
+            return "";
+          },
+          "THREADS >= 1", "threads"));
+}
+
+void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& description) {
+  cmd.add_option("--speed-mm-per-s", speed_mm_per_s, description)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0) || v > max_head_speed_mm_per_s)
+              return "value " + text.substr(0, 40) + ": expected a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s";
+            return "";
+          },
+          "MM_PER_S", "speed"));
+}
+
+void check_run_options(const RunOptions& options) {
+  options.validate();
+  require_writable_folder(options.cache_dir, "packing cache folder (--cache)");
 }
 
 CompressionProgress progress_printer(std::chrono::steady_clock::time_point start, std::string prefix) {

@@ -16,6 +16,17 @@ namespace ugm::apps {
 // --E-GPa, --sigma-w-MPa, --cw, --m, --mu, --mu-wall, --nu, --weakening, --fragments.
 void add_model_parameter_options(CLI::App& command, ModelParameters& parameters);
 
+// --threads N: at least 1; above the hardware threads it is capped there with a warning on stderr
+// (more threads than cores only wait for each other: 1000 made a 0.3 s run take a minute).
+void add_threads_option(CLI::App& command, int& threads, const std::string& description);
+
+// --speed-mm-per-s: a finite head speed in (0, max_head_speed_mm_per_s]; nan, 0 and 1e6 refused.
+void add_speed_option(CLI::App& command, double& speed_mm_per_s, const std::string& description);
+
+// Every run option checked, and the packing cache folder proven writable, before a command opens
+// the run database: a bad option must not leave a `failed` row behind.
+void check_run_options(const RunOptions& options);
+
 // "[ 42.0%] state, 12 s, ETA 17 s" on one stderr line, rewritten in place.
 CompressionProgress progress_printer(std::chrono::steady_clock::time_point start, std::string prefix = "");
 

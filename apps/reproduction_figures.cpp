@@ -39,12 +39,12 @@ void draw_curves(const std::vector<ExperimentFindings>& found, const std::filesy
   }
   const std::size_t columns = found.size() > 1 ? 2 : 1, rows = (found.size() + columns - 1) / columns;
   f.script_body = "set terminal pngcairo size " + std::to_string(560 * columns) + "," + std::to_string(420 * rows) +
-                  " font 'Sans,10'\nset output '" + f.name + ".png'\nset multiplot layout " + std::to_string(rows) + "," +
+                  " font 'Sans,10'\nset output " + gnuplot_string(f.name + ".png") + "\nset multiplot layout " + std::to_string(rows) + "," +
                   std::to_string(columns) + "\nset xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n";
   for (const auto& x : found) {
-    const std::string id = x.experiment->id, is = "(strcol(1) eq '" + id + "' ? ";
-    f.script_body += "set title '" + id + ": rms error " + fmt("%.0f", x.validation.json["curve_error_rms_percent"].get<double>()) + " %, " +
-                     std::to_string(x.validation.runs.size()) + " seeds' noenhanced\n" + "plot '" + f.name + ".csv' using 2:" + is +
+    const std::string id = x.experiment->id, is = "(strcol(1) eq " + gnuplot_string(id) + " ? ";
+    f.script_body += "set title " + gnuplot_string(id + ": rms error " + fmt("%.0f", x.validation.json["curve_error_rms_percent"].get<double>()) + " %, " +
+                     std::to_string(x.validation.runs.size()) + " seeds") + " noenhanced\n" + "plot " + gnuplot_string(f.name + ".csv") + " using 2:" + is +
                      "$4 : NaN):" + is + "$5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max', \\\n"
                      "  '' using 2:" + is + "$3 : NaN) with lines lw 2 lc rgb 'black' title 'measured mean', \\\n"
                      "  '' using 2:" + is + "$6 : NaN) with lines lw 2 dt 2 lc rgb '#c03030' title 'simulated mean'\n";
@@ -84,12 +84,12 @@ void draw_bg_against_load(const std::vector<ExperimentFindings>& found, const st
   int k = 0;
   const char* colours[] = {"#1f5fa0", "#c03030", "#308030", "#806020"};
   for (const auto& [fam, x] : highest) {
-    const std::string c = colours[k % 4], is = "(strcol(2) eq '" + fam + "' && strcol(1) eq ";
-    f.script_body += std::string(k ? ", \\\n  " : "") + "'" + f.name + ".csv' using 3:" + is + "'measured' ? $4 : NaN):5:6 with yerrorbars pt 7 ps 1.4 lc rgb '" +
-                     c + "' title '" + fam + " measured (mean, min-max)', \\\n  '' using 3:" + is +
-                     "'simulated' ? $4 : NaN):5:6 with yerrorbars pt 4 ps 1.6 lc rgb '" + c + "' title '" + fam +
-                     " simulated (seeds)', \\\n  '' using 3:" + is + "'history' ? $4 : NaN) with lines lw 1.5 dt 2 lc rgb '" + c + "' title '" + fam +
-                     " Bg reached during " + x->experiment->id + "' noenhanced";
+    const std::string c = colours[k % 4], is = "(strcol(2) eq " + gnuplot_string(fam) + " && strcol(1) eq ";
+    f.script_body += std::string(k ? ", \\\n  " : "") + gnuplot_string(f.name + ".csv") + " using 3:" + is + "'measured' ? $4 : NaN):5:6 with yerrorbars pt 7 ps 1.4 lc rgb '" +
+                     c + "' title " + gnuplot_string(fam + " measured (mean, min-max)") + ", \\\n  '' using 3:" + is +
+                     "'simulated' ? $4 : NaN):5:6 with yerrorbars pt 4 ps 1.6 lc rgb '" + c + "' title " + gnuplot_string(fam +
+                     " simulated (seeds)") + ", \\\n  '' using 3:" + is + "'history' ? $4 : NaN) with lines lw 1.5 dt 2 lc rgb '" + c + "' title " +
+                     gnuplot_string(fam + " Bg reached during " + x->experiment->id) + " noenhanced";
     ++k;
   }
   f.script_body += "\n";
@@ -107,10 +107,10 @@ void draw_scatter_against_m(const nlohmann::ordered_json& scatter, const std::fi
     std::snprintf(row, sizeof row, "%.3f,%.4f,sd\n", level["m"].get<double>(), level["bg_percent"]["sd"].get<double>());
     f.csv += row;
   }
-  f.script_body = "set title 'Seed scatter of Bg against the Weibull modulus m (" + scatter["experiment"].get<std::string>() + ", " +
-                  std::to_string(scatter["seeds"].get<int>()) + " strength seeds each)' noenhanced\nset xlabel 'm'\nset ylabel 'Bg (%)'\n"
+  f.script_body = "set title " + gnuplot_string("Seed scatter of Bg against the Weibull modulus m (" + scatter["experiment"].get<std::string>() + ", " +
+                  std::to_string(scatter["seeds"].get<int>()) + " strength seeds each)") + " noenhanced\nset xlabel 'm'\nset ylabel 'Bg (%)'\n"
                   "set y2label 'sd of Bg (percentage points)'\nset y2tics\nset ytics nomirror\nset key right top\nset offsets 0.3, 0.3, 0, 0\n"
-                  "plot '" + f.name + ".csv' using 1:(strcol(3) eq 'seed' ? $2 : NaN) with points pt 7 ps 1.2 lc rgb '#1f5fa0' title 'Bg of each seed', \\\n"
+                  "plot " + gnuplot_string(f.name + ".csv") + " using 1:(strcol(3) eq 'seed' ? $2 : NaN) with points pt 7 ps 1.2 lc rgb '#1f5fa0' title 'Bg of each seed', \\\n"
                   "  '' using 1:(strcol(3) eq 'sd' ? $2 : NaN) axes x1y2 with linespoints pt 5 ps 1.5 lw 2 lc rgb '#c03030' title 'sd (right axis)'\n";
   draw(f, dir);
 }
@@ -130,28 +130,28 @@ void draw_fractures(const std::vector<ExperimentFindings>& found, const std::fil
       f.csv += row;
     }
   }
-  f.script_body = "set terminal pngcairo size 1200,480 font 'Sans,10'\nset output '" + f.name + ".png'\nset multiplot layout 1,2\n"
+  f.script_body = "set terminal pngcairo size 1200,480 font 'Sans,10'\nset output " + gnuplot_string(f.name + ".png") + "\nset multiplot layout 1,2\n"
                   "set title 'Fractured particles by height' noenhanced\nset xlabel 'share of the fractured particles (%)'\n"
                   "set ylabel 'relative height z / H (0: plate, 1: head)'\nset yrange [0:1]\nset key right bottom\nplot ";
   for (std::size_t k = 0; k < found.size(); ++k)
-    f.script_body += std::string(k ? ", " : "") + "'" + f.name + ".csv' using (strcol(1) eq 'height' && strcol(2) eq '" + found[k].experiment->id +
-                     "' ? $5 : NaN):4 with linespoints lw 2 pt 7 title '" + found[k].experiment->id + "' noenhanced";
+    f.script_body += std::string(k ? ", " : "") + gnuplot_string(f.name + ".csv") + " using (strcol(1) eq 'height' && strcol(2) eq " +
+                     gnuplot_string(found[k].experiment->id) + " ? $5 : NaN):4 with linespoints lw 2 pt 7 title " + gnuplot_string(found[k].experiment->id) + " noenhanced";
   f.script_body += "\nset title 'Fractured volume by size class (graded experiments; dashed: share of the specimen)' noenhanced font 'Sans,9'\n"
                    "set xlabel 'size class: retained on sieve (mm)'\nset ylabel 'share of the volume (%)'\nset autoscale y\nset logscale x 2\n"
                    "set key left top\nplot ";
   bool any = false;
   for (const auto& x : found) {
     if (!graded(*x.experiment)) continue;
-    const std::string is = "(strcol(1) eq 'size' && strcol(2) eq '" + x.experiment->id + "' && $4 > 0 ? ";
-    f.script_body += std::string(any ? ", " : "") + "'" + f.name + ".csv' using 4:" + is + "$5 : NaN) with linespoints lw 2 pt 7 title '" +
-                     x.experiment->id + " fractured' noenhanced";
-    if (!any) f.script_body += ", '' using 4:" + is + "$6 : NaN) with linespoints lw 1 dt 2 pt 4 lc rgb 'black' title 'specimen (" + x.experiment->id + ")' noenhanced";
+    const std::string is = "(strcol(1) eq 'size' && strcol(2) eq " + gnuplot_string(x.experiment->id) + " && $4 > 0 ? ";
+    f.script_body += std::string(any ? ", " : "") + gnuplot_string(f.name + ".csv") + " using 4:" + is + "$5 : NaN) with linespoints lw 2 pt 7 title " +
+                     gnuplot_string(x.experiment->id + " fractured") + " noenhanced";
+    if (!any) f.script_body += ", '' using 4:" + is + "$6 : NaN) with linespoints lw 1 dt 2 pt 4 lc rgb 'black' title " + gnuplot_string("specimen (" + x.experiment->id + ")") + " noenhanced";
     any = true;
   }
   if (!any)
     for (std::size_t k = 0; k < found.size(); ++k)
-      f.script_body += std::string(k ? ", " : "") + "'" + f.name + ".csv' using 4:(strcol(1) eq 'size' && strcol(2) eq '" + found[k].experiment->id +
-                       "' && $4 > 0 ? $5 : NaN) with linespoints lw 2 pt 7 title '" + found[k].experiment->id + "' noenhanced";
+      f.script_body += std::string(k ? ", " : "") + gnuplot_string(f.name + ".csv") + " using 4:(strcol(1) eq 'size' && strcol(2) eq " + gnuplot_string(found[k].experiment->id) +
+                       " && $4 > 0 ? $5 : NaN) with linespoints lw 2 pt 7 title " + gnuplot_string(found[k].experiment->id) + " noenhanced";
   f.script_body += "\nunset multiplot\n";
   draw(f, dir);
 }

@@ -46,7 +46,7 @@ void write_run_outputs(const std::filesystem::path& folder, const RunResult& res
                 result.bg_percent, result.n_particles);
   try {
     draw({"curve", curve_csv(result),
-          std::string("set title '") + title + "' noenhanced\nset xlabel 'compression u_z (mm)'\n"
+          "set title " + gnuplot_string(title) + " noenhanced\nset xlabel 'compression u_z (mm)'\n"
           "set ylabel 'head force P_z (kN)'\nplot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'\n"},
          folder);
   } catch (const std::exception& error) {

@@ -454,7 +454,8 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
                              {"simulated_mean_mm", 1e3 * mean},
                              {"simulated_seed_sd_mm", u.size() > 1 ? 1e3 * std::sqrt(var / double(u.size() - 1)) : 0.0},
                              {"measured_mean_mm", 1e3 * targets.compression_mean_m[l]},
-                             {"measured_sd_mm", 1e3 * targets.compression_sd_m[l]}});
+                             {"measured_sd_mm", 1e3 * targets.compression_measured_sd_m[l]},
+                             {"sd_used_mm", 1e3 * targets.compression_sd_m[l]}});
   }
   std::vector<std::int64_t> best_ids = at_best.point.run_ids;
   std::sort(all_runs.begin(), all_runs.end());
@@ -484,7 +485,8 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   for (int k = 1; k <= spec.seeds; ++k) out["seeds"]["packing"].push_back(k), out["seeds"]["strength"].push_back(k);
   out["seed_scatter_at_optimum"] = {{"bg_mean_percent", bg_seed_mean}, {"bg_seed_sd_percent", bg_seed_sd},
                                     {"bg_measured_mean_percent", targets.bg_mean_percent},
-                                    {"bg_measured_sd_percent", targets.bg_sd_percent}, {"levels", level_scatter}};
+                                    {"bg_measured_sd_percent", targets.bg_measured_sd_percent},
+                                    {"bg_sd_used_percent", targets.bg_sd_percent}, {"levels", level_scatter}};
   out["algorithm"] = spec.global ? spec.global_algorithm + " then " + spec.algorithm : spec.algorithm;
   out["max_evals"] = spec.max_evals;
   nlohmann::ordered_json bounds_json;
@@ -494,7 +496,9 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   out["objective_definition"] = spec.objective.to_json();
   out["measured"] = targets.to_json();
   out["optimum_run_ids"] = best_ids;
-  out["run_ids"] = all_runs;
+  out["optimum_run_keys"] = db.simulation_keys(best_ids);
+  out["run_ids"] = all_runs;  // ids of `database`; the keys find the same runs in any database
+  out["run_keys"] = db.simulation_keys(all_runs);
   out["study_id"] = study;
   out["database"] = database.string();
   out["wall_s"] = wall_s;

@@ -35,12 +35,16 @@ nlohmann::ordered_json MeasuredTargets::to_json() const {
   for (std::size_t l = 0; l < levels_N.size(); ++l)
     levels.push_back({{"force_kN", units::N_to_kN(levels_N[l])},
                       {"compression_mean_mm", units::m_to_mm(compression_mean_m[l])},
-                      {"compression_sd_mm", units::m_to_mm(compression_sd_m[l])},
+                      {"compression_measured_sd_mm", units::m_to_mm(compression_measured_sd_m[l])},
+                      {"compression_sd_used_mm", units::m_to_mm(compression_sd_m[l])},
                       {"residual_scale_mm", units::m_to_mm(compression_scale_m[l])}});
   for (std::size_t l = 0; l < levels.size() && l < compression_seed_sd_m.size(); ++l)
     levels[l]["seed_sd_at_start_mm"] = units::m_to_mm(compression_seed_sd_m[l]);
   return {{"curve_repetitions", curve_repetitions}, {"levels", levels},  {"bg_repetitions", bg_repetitions},
-          {"bg_mean_percent", bg_mean_percent},     {"bg_sd_percent", bg_sd_percent}, {"bg_seed_sd_at_start_percent", bg_seed_sd_percent},
+          {"bg_mean_percent", bg_mean_percent},     {"bg_measured_sd_percent", bg_measured_sd_percent},
+          {"bg_sd_used_percent", bg_sd_percent},    {"bg_seed_sd_at_start_percent", bg_seed_sd_percent},
+          {"sd_used", pooled ? "the repetitions' sample sd pooled with the seed scatter at the start, floored (objective_definition)"
+                             : "the repetitions' sample sd, floored (objective_definition)"},
           {"bg_residual_scale_percent", bg_scale_percent}, {"seeds", seeds}, {"pooled_with_seed_scatter", pooled},
           {"degrees_of_freedom", degrees_of_freedom()}};
 }
@@ -100,6 +104,7 @@ MeasuredTargets measured_targets(const Experiment& e, const ObjectiveSpec& spec,
     const double mean = mean_of(u);
     const double sd = std::max({sample_sd(u), units::mm_to_m(spec.compression_floor_mm), spec.compression_floor_relative * mean});
     t.compression_mean_m.push_back(mean);
+    t.compression_measured_sd_m.push_back(sample_sd(u));
     t.compression_sd_m.push_back(sd);
     t.compression_scale_m.push_back(sd * std::sqrt(1.0 / double(u.size()) + 1.0 / double(seeds)));
   }
@@ -107,7 +112,8 @@ MeasuredTargets measured_targets(const Experiment& e, const ObjectiveSpec& spec,
     if (bg.empty()) throw std::invalid_argument("experiment " + e.id + " has no measured Bg (no sieve masses or bg_percent)");
     t.bg_repetitions = bg.size();
     t.bg_mean_percent = mean_of(bg);
-    t.bg_sd_percent = std::max({sample_sd(bg), spec.bg_floor_percent, spec.bg_floor_relative * t.bg_mean_percent});
+    t.bg_measured_sd_percent = sample_sd(bg);
+    t.bg_sd_percent = std::max({t.bg_measured_sd_percent, spec.bg_floor_percent, spec.bg_floor_relative * t.bg_mean_percent});
     t.bg_scale_percent = t.bg_sd_percent * std::sqrt(1.0 / double(bg.size()) + 1.0 / double(seeds));
   }
   return t;

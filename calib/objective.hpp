@@ -35,9 +35,14 @@ struct ObjectiveSpec {
 
 struct MeasuredTargets {
   std::vector<double> levels_N;
-  std::vector<double> compression_mean_m, compression_sd_m, compression_scale_m;  // sd: floored
+  // compression_sd_m and bg_sd_percent are the sds the residual scales use: the repetitions'
+  // sample sd floored, and after pool_with_seed_scatter pooled with the seed scatter. What the
+  // repetitions alone give is kept apart, so no report calls the pooled number measured.
+  std::vector<double> compression_mean_m, compression_sd_m, compression_scale_m;
+  std::vector<double> compression_measured_sd_m;  // sample sd of the repetitions (0 with one)
   std::size_t curve_repetitions = 0;
   double bg_mean_percent = 0.0, bg_sd_percent = 0.0, bg_scale_percent = 0.0;
+  double bg_measured_sd_percent = 0.0;            // sample sd of the repetitions' Bg (0 with one)
   std::size_t bg_repetitions = 0;
   std::size_t seeds = 1;
   bool pooled = false;

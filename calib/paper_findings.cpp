@@ -211,4 +211,15 @@ SensitivityStudy parameter_sensitivity(const std::filesystem::path& database, co
   return study;
 }
 
+std::string paper_values_verdict(const std::vector<ParameterAgainstPaper>& parameters) {
+  std::string excluded, unmeasured;
+  for (const auto& p : parameters) {
+    if (!p.ci95) unmeasured += (unmeasured.empty() ? "" : ", ") + p.name;
+    else if (!(p.ci95->first <= p.paper_value && p.paper_value <= p.ci95->second)) excluded += (excluded.empty() ? "" : ", ") + p.name;
+  }
+  if (!excluded.empty()) return "no (the interval of " + excluded + " excludes the paper's value)";
+  if (!unmeasured.empty()) return "not shown (" + unmeasured + " not identifiable, no interval; the others' intervals hold the paper's values)";
+  return "yes (each interval holds the paper's value)";
+}
+
 }  // namespace ugm

@@ -6,7 +6,9 @@
 // them beside the paper's statements.
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "calib/calibration.hpp"
@@ -57,6 +59,16 @@ struct FractureDistribution {
 };
 FractureDistribution fracture_distribution(const Experiment& experiment, const std::vector<RunResult>& runs,
                                            const std::vector<Packing>& packings);
+
+// Whether fitted parameters hold the paper's values: a finding holds only when every parameter it
+// names was measured (has an interval) and its interval holds the value. "yes (...)", "no (...)"
+// naming the parameters whose interval excludes it, or "not shown (...)" naming those without one.
+struct ParameterAgainstPaper {
+  std::string name;
+  double paper_value = 0.0;
+  std::optional<std::pair<double, double>> ci95;  // none: not identifiable
+};
+std::string paper_values_verdict(const std::vector<ParameterAgainstPaper>& parameters);
 
 // One-at-a-time sensitivity on K seeds with common random numbers: each parameter at (1 ± step)
 // times its value; elasticity d ln(output) / d ln(parameter) of the mean output, with a standard

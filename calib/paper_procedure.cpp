@@ -154,7 +154,7 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
   }
   // The measured sd of n repetitions: a chi-square interval, s sqrt((n-1) / chi2_(1-a/2)) to
   // s sqrt((n-1) / chi2_(a/2)); with three repetitions it spans a factor of about 12.
-  const double s = result.targets.bg_sd_percent;
+  const double s = result.targets.bg_measured_sd_percent;  // the repetitions' own sd, never the floored or pooled one
   const double n = double(result.targets.bg_repetitions);
   const double sd_low = n > 1 ? s * std::sqrt((n - 1) / gsl_cdf_chisq_Pinv(0.975, n - 1)) : 0.0;
   const double sd_high = n > 1 ? s * std::sqrt((n - 1) / gsl_cdf_chisq_Pinv(0.025, n - 1)) : HUGE_VAL;
@@ -196,6 +196,7 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
   out["runs_simulated"] = simulated;
   out["runs_reused"] = reused;
   out["run_ids"] = std::vector<std::int64_t>(all_runs.begin(), all_runs.end());
+  out["run_keys"] = db.simulation_keys(out["run_ids"].get<std::vector<std::int64_t>>());
   out["study_id"] = study;
   out["algorithm"] = spec.base.algorithm + " per stage";
   out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

@@ -1,5 +1,9 @@
 #include "calib/run_database.hpp"
 
+#include <chrono>
+#include <random>
+#include <thread>
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -89,6 +93,12 @@ CREATE TRIGGER runs_finished_are_final BEFORE UPDATE ON runs WHEN OLD.status != 
   BEGIN SELECT RAISE(ABORT, 'a finished run is never changed'); END;
 CREATE TRIGGER runs_are_never_deleted BEFORE DELETE ON runs
   BEGIN SELECT RAISE(ABORT, 'runs are never deleted'); END;
+)sql",
+    // 2 -> 3: how many curve and fracture rows a finished run has, so a reused run whose rows were
+    // lost is refused rather than returned short. Runs finished before this stay NULL (unchecked).
+    R"sql(
+ALTER TABLE runs ADD COLUMN curve_points INTEGER;
+ALTER TABLE runs ADD COLUMN fracture_points INTEGER;
 )sql"};
 static_assert(sizeof(migrations) / sizeof(migrations[0]) == run_database_schema_version);
 
@@ -111,10 +121,33 @@ void migrate(SqliteConnection& db, int target) {
   }
 }
 
+bool access_allows_writing(const std::filesystem::path& file) { return ::access(file.c_str(), W_OK) == 0; }
+
+// Switching a new file to WAL needs an exclusive lock, and SQLite does not call the busy handler
+// for it: two processes creating one database at once had one fail with "database is locked".
+// Retry with a short randomised sleep, up to the same minute the busy timeout gives a writer.
+void switch_to_wal(SqliteConnection& db) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::minstd_rand jitter(static_cast<unsigned>(getpid()));
+  for (;;) {
+    const int rc = sqlite3_exec(db.raw(), "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) return;
+    const int code = rc & 0xff;
+    if ((code != SQLITE_BUSY && code != SQLITE_LOCKED) || std::chrono::steady_clock::now() > give_up) db.fail("switching to WAL");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5 + jitter() % 20));
+  }
+}
+
 void open_checked(SqliteConnection& db, const std::filesystem::path& file) {
   // The first statement that reads the file is where a non-database shows itself.
   Statement probe = db.prepare("SELECT count(*) FROM sqlite_master");
   probe.step();
+  // Flipped bytes inside pages read as if fine; quick_check (pages and their structure, not the
+  // index contents) finds them in milliseconds for a database of thousands of runs.
+  Statement check = db.prepare("PRAGMA quick_check(1)");
+  if (check.step() && check.text(0) != "ok")
+    throw SqliteError("run database " + file.string() + ": the file is damaged (quick_check: " + check.text(0).substr(0, 200) +
+                      "); restore it from a copy, or give another --db path");
   const int version = read_user_version(db);
   if (version > run_database_schema_version)
     throw SqliteError("run database " + file.string() + ": schema version " + std::to_string(version) +
@@ -143,9 +176,26 @@ std::string effective_status(const std::string& status, const std::string& host,
   return alive ? "running" : "interrupted";
 }
 
-RunDatabase::RunDatabase(const std::filesystem::path& file) : file_(file), db_(file, SqliteConnection::Mode::read_write_create) {
+RunDatabase::RunDatabase(const std::filesystem::path& file, Access access)
+    : file_(file),
+      db_(file, access == Access::read_only ? SqliteConnection::Mode::read_only : SqliteConnection::Mode::read_write_create) {
+  // SQLite opens a file it cannot write read-only without a word; a command that records says so.
+  if (access == Access::read_write && (sqlite3_db_readonly(db_.raw(), "main") == 1 ||
+                                       (std::filesystem::exists(file_) && !access_allows_writing(file_))))
+    throw SqliteError("run database " + file_.string() + ": the file is read-only, and this command records runs in it; "
+                      "give a writable --db (a copy of the file keeps every run it holds)");
   open_checked(db_, file_);
-  db_.execute("PRAGMA journal_mode = WAL");
+  if (access == Access::read_only) {
+    const int version = read_user_version(db_);
+    if (version < run_database_schema_version && access_allows_writing(file_)) {
+      // An older file the user can write is migrated once (forward only, nothing lost), then read.
+      RunDatabase migrated(file_, Access::read_write);
+    } else if (version < run_database_schema_version)
+      throw SqliteError("run database " + file_.string() + ": schema version " + std::to_string(version) + " is older than this ugmcalib's (" +
+                        std::to_string(run_database_schema_version) + "); a command that records runs (simulate) migrates it, or copy it somewhere writable");
+    return;
+  }
+  switch_to_wal(db_);
   db_.execute("PRAGMA foreign_keys = ON");
   migrate(db_, run_database_schema_version);
 }
@@ -229,13 +279,14 @@ void RunDatabase::finish_run(std::int64_t id, const RunResult& r) {
       "UPDATE runs SET status = 'done', finished_at = ") + now_sql +
       ", time_step_s = ?2, steps = ?3, wall_s = ?4, n_particles = ?5, porosity = ?6, bg_percent = ?7, n_fractured = ?8, "
       "peak_force_kN = ?9, compression_at_peak_mm = ?10, max_inertial_number = ?11, summary_json = ?12, "
-      "peak_force_N = ?13, compression_at_peak_m = ?14 "
+      "peak_force_N = ?13, compression_at_peak_m = ?14, curve_points = ?15, fracture_points = ?16 "
       "WHERE id = ?1 AND status = 'running'");
   done.bind(1, id).bind(2, r.compression.time_step_s).bind(3, static_cast<std::int64_t>(r.compression.steps)).bind(4, r.wall_s);
   done.bind(5, static_cast<std::int64_t>(r.n_particles)).bind(6, r.porosity).bind(7, r.bg_percent);
   done.bind(8, static_cast<std::int64_t>(r.n_fractured)).bind(9, units::N_to_kN(r.compression.peak_force_N));
   done.bind(10, units::m_to_mm(r.compression.compression_at_peak_m)).bind(11, r.compression.max_inertial_number);
   done.bind(12, r.summary_json().dump()).bind(13, r.compression.peak_force_N).bind(14, r.compression.compression_at_peak_m);
+  done.bind(15, static_cast<std::int64_t>(r.compression.curve.size())).bind(16, static_cast<std::int64_t>(r.fractures.size()));
   done.run();
   if (sqlite3_changes(db_.raw()) != 1)
     throw SqliteError("run database " + file_.string() + ": run " + std::to_string(id) + " is no longer 'running'; its outputs were not recorded");
@@ -251,7 +302,7 @@ void RunDatabase::fail_run(std::int64_t id, const std::string& error) {
 
 RunResult RunDatabase::load_result(std::int64_t id) {
   Statement row = db_.prepare("SELECT status, summary_json, experiment_id, parameters_json, packing_seed, strength_seed, options_json, "
-                              "threads, peak_force_N, compression_at_peak_m FROM runs WHERE id = ?1");
+                              "threads, peak_force_N, compression_at_peak_m, curve_points, fracture_points FROM runs WHERE id = ?1");
   row.bind(1, id);
   if (!row.step()) throw SqliteError("run database " + file_.string() + ": no run " + std::to_string(id));
   if (row.text(0) != "done") throw SqliteError("run database " + file_.string() + ": run " + std::to_string(id) + " is " + row.text(0) + ", not done");
@@ -275,6 +326,8 @@ RunResult RunDatabase::load_result(std::int64_t id) {
   r.n_fractured = s["n_fractured"].get<std::size_t>();
   r.wall_s = s["wall_s"].get<double>();
   r.particle_steps_per_s = s["particle_steps_per_s"].get<double>();
+  const std::optional<std::int64_t> curve_points = row.is_null(10) ? std::nullopt : std::optional<std::int64_t>(row.integer(10));
+  const std::optional<std::int64_t> fracture_points = row.is_null(11) ? std::nullopt : std::optional<std::int64_t>(row.integer(11));
   r.compression.peak_force_N = row.real(8);  // SI columns: a reused run is bit-identical to the simulated one
   r.compression.compression_at_peak_m = row.real(9);
   r.compression.max_inertial_number = s["max_inertial_number"].get<double>();
@@ -298,7 +351,28 @@ RunResult RunDatabase::load_result(std::int64_t id) {
   while (fractures.step())
     r.fractures.push_back({static_cast<std::uint32_t>(fractures.integer(0)), fractures.real(1), fractures.real(2), fractures.real(3),
                            fractures.real(4), fractures.real(5), fractures.real(6), fractures.text(7), fractures.real(8), fractures.real(9)});
+  // A reused run must be the run that was recorded: rows lost to damage make it an error, never a
+  // shorter result.
+  const auto check_count = [&](const std::optional<std::int64_t>& recorded, std::size_t found, const char* what) {
+    if (recorded && *recorded != static_cast<std::int64_t>(found))
+      throw SqliteError("run database " + file_.string() + ": run " + std::to_string(id) + " recorded " + std::to_string(*recorded) + " " +
+                        what + " rows but " + std::to_string(found) + " are there; the file is damaged (restore it from a copy)");
+  };
+  check_count(curve_points, r.compression.curve.size(), "curve");
+  check_count(fracture_points, r.fractures.size(), "fracture");
   return r;
+}
+
+std::vector<std::string> RunDatabase::simulation_keys(const std::vector<std::int64_t>& run_ids) {
+  Statement s = db_.prepare("SELECT simulation_key FROM runs WHERE id = ?1");
+  std::vector<std::string> keys;
+  for (std::int64_t id : run_ids) {
+    s.bind(1, id);
+    if (!s.step()) throw SqliteError("run database " + file_.string() + ": no run " + std::to_string(id));
+    keys.push_back(s.text(0));
+    s.reset();
+  }
+  return keys;
 }
 
 std::int64_t RunDatabase::begin_study(const std::string& kind, const std::string& experiment_id, const nlohmann::json& arguments) {

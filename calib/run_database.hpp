@@ -22,16 +22,20 @@
 
 namespace ugm {
 
-inline constexpr int run_database_schema_version = 2;
+inline constexpr int run_database_schema_version = 3;
 
 // --db, else $UGMCALIB_DB, else ugmcalib-runs.sqlite in the current directory.
 std::filesystem::path default_run_database_path(const std::string& given);
 
 class RunDatabase {
  public:
-  // Opens (creating if absent) and migrates forward to the current schema. Refuses a file that is
-  // not an SQLite database and one whose schema is newer than this build knows, naming both.
-  explicit RunDatabase(const std::filesystem::path& file);
+  // read_write opens (creating if absent) and migrates forward to the current schema; read_only
+  // opens an existing file for commands that only read (a colleague's file, an archive), writes
+  // nothing and never migrates. Both refuse a file that is not an SQLite database, one that fails
+  // PRAGMA quick_check, and one whose schema is newer than this build knows, naming the file;
+  // read_write also refuses a file it cannot write, saying the command records runs.
+  enum class Access { read_write, read_only };
+  explicit RunDatabase(const std::filesystem::path& file, Access access = Access::read_write);
   // For the migration test: a new database at an older schema version.
   static void create_at_version(const std::filesystem::path& file, int version);
   static int schema_version_of(const std::filesystem::path& file);
@@ -45,6 +49,9 @@ class RunDatabase {
   void finish_run(std::int64_t run_id, const RunResult& result);
   void fail_run(std::int64_t run_id, const std::string& error);
   RunResult load_result(std::int64_t run_id);
+  // The simulation keys of runs, in the order given: a result names its runs by id and key, so
+  // they can be found in any database that holds them, not only in the file that made them.
+  std::vector<std::string> simulation_keys(const std::vector<std::int64_t>& run_ids);
 
   std::int64_t begin_study(const std::string& kind, const std::string& experiment_id, const nlohmann::json& arguments);
   void link_study_run(std::int64_t study_id, std::int64_t run_id, const std::string& role);

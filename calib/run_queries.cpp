@@ -1,5 +1,7 @@
 #include "calib/run_queries.hpp"
 
+#include <chrono>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "calib/measured_band.hpp"
+#include "core/number_text.hpp"
 #include "core/units.hpp"
 
 namespace ugm {
@@ -220,20 +223,27 @@ std::vector<ScatterGroup> scatter_runs(RunDatabase& db, RunFilter filter, const 
 }
 
 namespace {
-int reading_only(void*, int action, const char*, const char*, const char*, const char*) {
+int reading_only(void*, int action, const char* argument, const char* function, const char*, const char*) {
   switch (action) {
     case SQLITE_SELECT:
     case SQLITE_READ:
-    case SQLITE_FUNCTION:
     case SQLITE_RECURSIVE:
       return SQLITE_OK;
+    case SQLITE_FUNCTION:  // the function's name is the second argument
+      return function && sqlite3_stricmp(function, "fts3_tokenizer") == 0 ? SQLITE_DENY : SQLITE_OK;
     default:
+      (void)argument;
       return SQLITE_DENY;
   }
 }
+
+// The progress handler's deadline: a non-zero return interrupts the statement.
+int past_deadline(void* deadline) {
+  return std::chrono::steady_clock::now() > *static_cast<std::chrono::steady_clock::time_point*>(deadline) ? 1 : 0;
+}
 }  // namespace
 
-QueryTable read_only_query(const std::filesystem::path& file, const std::string& sql) {
+QueryTable read_only_query(const std::filesystem::path& file, const std::string& sql, const QueryLimits& limits) {
   if (!std::filesystem::exists(file)) throw std::invalid_argument("runs sql: no run database at " + file.string());
   SqliteConnection db(file, SqliteConnection::Mode::read_only);
   {
@@ -241,6 +251,10 @@ QueryTable read_only_query(const std::filesystem::path& file, const std::string&
     probe.step();
   }
   sqlite3_set_authorizer(db.raw(), reading_only, nullptr);
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                         std::chrono::duration<double>(limits.timeout_s));
+  sqlite3_progress_handler(db.raw(), 10000, past_deadline, &deadline);
+  sqlite3_limit(db.raw(), SQLITE_LIMIT_LENGTH, limits.max_value_bytes);
   sqlite3_stmt* raw = nullptr;
   const char* tail = nullptr;
   const std::string refused = "runs sql: refused: only one read-only SELECT is allowed";
@@ -262,7 +276,15 @@ QueryTable read_only_query(const std::filesystem::path& file, const std::string&
   for (;;) {
     const int rc = sqlite3_step(stmt.get());
     if (rc == SQLITE_DONE) break;
+    if (rc == SQLITE_INTERRUPT)
+      throw std::invalid_argument("runs sql: stopped after " + number_text(limits.timeout_s) + " s, the time limit (--timeout SECONDS to allow more), with " +
+                                  std::to_string(table.rows.size()) + " rows read");
+    if (rc == SQLITE_TOOBIG)
+      throw std::invalid_argument("runs sql: a value is longer than " + std::to_string(limits.max_value_bytes) + " bytes, the limit of one text or blob");
     if (rc != SQLITE_ROW) throw std::invalid_argument("runs sql: " + std::string(sqlite3_errmsg(db.raw())));
+    if (table.rows.size() >= limits.max_rows)
+      throw std::invalid_argument("runs sql: more than " + std::to_string(limits.max_rows) +
+                                  " rows, the row limit (--limit ROWS to allow more; LIMIT in the query to see the first ones)");
     std::vector<nlohmann::json> row;
     for (int c = 0; c < columns; ++c) {
       switch (sqlite3_column_type(stmt.get(), c)) {

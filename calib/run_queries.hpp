@@ -76,8 +76,17 @@ struct QueryTable {
   std::vector<std::vector<nlohmann::json>> rows;
 };
 
+// What one query may cost: a recursive CTE can run forever or grow memory without end.
+struct QueryLimits {
+  double timeout_s = 30.0;
+  std::size_t max_rows = 100000;
+  int max_value_bytes = 10 * 1000 * 1000;  // one text or blob (SQLite's own limit is 1 GB)
+};
+
 // One read-only SELECT on a read-only connection with an authorizer that refuses everything but
-// reading (so no ATTACH, PRAGMA or write of any kind), and no second statement.
-QueryTable read_only_query(const std::filesystem::path& file, const std::string& sql);
+// reading (so no ATTACH, PRAGMA or write of any kind; no fts3_tokenizer, which hands out process
+// memory addresses), and no second statement. A query that runs past limits.timeout_s or returns
+// more than limits.max_rows rows is stopped with an error stating the limit and its option.
+QueryTable read_only_query(const std::filesystem::path& file, const std::string& sql, const QueryLimits& limits = {});
 
 }  // namespace ugm

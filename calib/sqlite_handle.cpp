@@ -1,14 +1,49 @@
 #include "calib/sqlite_handle.hpp"
 
+#include <cstdio>
+
 namespace ugm {
+
+namespace {
+
+// file: URI of a path, for the immutable open: '%', '?' and '#' would otherwise be read as syntax.
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char escaped[4];
+      std::snprintf(escaped, sizeof escaped, "%%%02X", static_cast<unsigned char>(c));
+      uri += escaped;
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+}  // namespace
 
 SqliteConnection::SqliteConnection(const std::filesystem::path& file, Mode mode) : file_(file.string()) {
   const int flags = mode == Mode::read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  if (sqlite3_open_v2(file_.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw SqliteError("run database " + file_ + ": cannot be opened (" + message + ")");
+  auto open = [&](const std::string& name, int extra_flags) {
+    if (sqlite3_open_v2(name.c_str(), &db_, flags | extra_flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+      const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw SqliteError("run database " + file_ + ": cannot be opened (" + message + ")");
+    }
+  };
+  open(file_, 0);
+  if (mode == Mode::read_only) {
+    // A WAL database whose folder we cannot write (a colleague's file, an archive) cannot get its
+    // shared-memory file, and SQLite then refuses even to read. Nobody who shares our rights can
+    // be writing it, so it is opened as immutable: read as it lies on disk, no locks, no -shm.
+    const int rc = sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+    if ((rc & 0xff) == SQLITE_READONLY || (rc & 0xff) == SQLITE_CANTOPEN) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+      open(file_uri(file_), SQLITE_OPEN_URI);
+    }
   }
   // Two processes writing at once wait for each other instead of failing (WAL lets readers go on).
   sqlite3_busy_timeout(db_, 60000);

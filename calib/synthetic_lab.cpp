@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
+#include "core/physics_version.hpp"
 #include "core/number_text.hpp"
 #include "core/seeded_random.hpp"
 #include "core/units.hpp"
@@ -239,6 +240,10 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
                             {{"tool", "ugmcalib synth"},
                              {"format_version", synth_format_version},
                              {"code_version", build_version()},
+                             // what the data depend on: a dataset made under another physics or
+                             // packing generator does not regenerate bit for bit
+                             {"physics_version", physics_version},
+                             {"packing_version", packing_generator_version},
                              {"parameters", spec.parameters.to_json()},
                              {"run", run_json},
                              {"lab", lab.to_json()},

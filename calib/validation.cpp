@@ -1,5 +1,7 @@
 #include "calib/validation.hpp"
 
+#include "calib/run_database.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -240,7 +242,8 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
                  {"sensitivities", sensitivities}};
   j["runs_simulated"] = out.simulated;
   j["runs_reused"] = out.reused;
-  j["run_ids"] = run_ids;
+  j["run_ids"] = run_ids;  // ids of `database`; the keys find the same runs in any database
+  j["run_keys"] = RunDatabase(database).simulation_keys(run_ids);
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.json = j;
   return out;

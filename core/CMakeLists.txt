@@ -21,6 +21,7 @@ add_library(ugm_core
   time_step.cpp
   porosity.cpp
   specimen.cpp
+  input_file.cpp
   curve_csv.cpp
   experiment.cpp
   compression_test.cpp

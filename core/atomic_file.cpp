@@ -27,4 +27,20 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
 }
 
+void require_writable_folder(const std::filesystem::path& folder, const std::string& what) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error || !std::filesystem::is_directory(folder))
+    throw std::runtime_error(what + " '" + folder.string() + "' cannot be created" + (error ? " (" + error.message() + ")" : std::string()));
+  const std::filesystem::path probe = folder / ".ugmcalib-write-probe";
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    if (!(out << "probe\n") || !out.flush()) {
+      std::filesystem::remove(probe, error);
+      throw std::runtime_error(what + " '" + folder.string() + "' does not take files (read-only or full?)");
+    }
+  }
+  std::filesystem::remove(probe, error);
+}
+
 }  // namespace ugm

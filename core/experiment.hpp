@@ -5,12 +5,15 @@
 // Loading checks every rule of DATA.md (see load_experiment) and applies the machine-compliance
 // correction to piston curves, so a loaded repetition holds the specimen's own compression.
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "core/number_distribution.hpp"  // max_dem_particles
 
 namespace ugm {
 
@@ -64,6 +67,9 @@ struct Experiment {
   std::vector<double> sieves_mm;          // for Bg
   std::vector<Repetition> repetitions;
   nlohmann::json raw;
+  // What loaded but looks wrong (a machine compliance far above any real machine's): for the
+  // command line to print, each line naming the file, field and value.
+  std::vector<std::string> warnings;
 
   // The porosity the DEM specimen is prepared to: specimen.dem.target_porosity, else the mean of the
   // repetitions' initial_porosity, else the paper's DEM values (0.49 equal spheres, 0.44 graded).
@@ -71,12 +77,30 @@ struct Experiment {
   bool has_measurements() const { return !repetitions.empty(); }
 };
 
+// Bounds of ours beyond DATA.md (experiments/README.md lists them): magnitudes outside them are a
+// unit or typing error, refused by name at load time rather than simulated.
+inline constexpr double min_specimen_porosity = 0.3;        // no random packing of aggregate is denser
+inline constexpr double min_density_kg_m3 = 100.0, max_density_kg_m3 = 25000.0;  // foam glass to osmium
+inline constexpr double max_mould_size_mm = 2000.0;
+inline constexpr double max_sieve_mm = 1000.0;
+inline constexpr double max_test_force_kN = 1e4;            // 10 MN
+inline constexpr double max_rate_mm_per_s = 1e3;
+inline constexpr double compliance_warning_mm_per_N = 1e-4; // 3.5 mm at 35 kN; the paper's machine: 8.22e-6
+
+// The folder of an experiment: `id_or_path` itself when it is a folder, else `root`/`id_or_path`;
+// the error lists the known experiments under root.
+std::filesystem::path find_experiment_folder(const std::string& id_or_path, const std::filesystem::path& root);
+
 // Reads `experiment.json` from a folder, or `experiments/<id>/experiment.json` under `root` when
 // `id_or_path` names no folder, with the repetitions' curve files. Errors name the file, the JSON
 // field or CSV line, the value and what was expected (std::invalid_argument). Beyond the types and
 // ranges of each field it checks: passing percentages do not decrease; sieve mass arrays have one
 // entry per sieve and sum (with the pan) to the repetition's specimen mass within 1 %; the
 // displacement kind is "piston" or "compression"; curve files stay inside the experiment's folder.
+// Also: the id is a safe file stem (core/safe_file_stem.hpp); every number within the bounds
+// above; the mass fits the mould at min_specimen_porosity; the DEM has at most max_dem_particles;
+// the gradation is a valid sieve table whatever the DEM representation; the head fits the mould;
+// repetition ids and curve files are not repeated; only regular files are opened.
 Experiment load_experiment(const std::string& id_or_path, const std::filesystem::path& root = "experiments");
 
 }  // namespace ugm

@@ -104,6 +104,9 @@ double NumberDistribution::mean_particle_volume_m3() const { return mean_particl
 
 std::vector<double> sample_diameters(const NumberDistribution& distribution, std::size_t count,
                                      SeededRandom& random, SizeSampling sampling) {
+  if (count > max_dem_particles)
+    throw std::invalid_argument("sample_diameters: " + std::to_string(count) + " particles; at most " + std::to_string(max_dem_particles) +
+                                " can be drawn (a smaller mass, or coarser sizes)");
   std::vector<double> diameters(count);
   for (std::size_t i = 0; i < count; ++i) {
     const double u = random.uniform_open();
@@ -121,7 +124,9 @@ std::size_t particle_count_for_solid_volume(const NumberDistribution& distributi
     throw std::invalid_argument("particle_count_for_solid_volume: volume must be positive, got " +
                                 std::to_string(solid_volume_m3) + " m3");
   const double count = std::round(solid_volume_m3 / distribution.mean_particle_volume_m3());
-  return static_cast<std::size_t>(std::max(1.0, count));
+  // Saturate rather than overflow the conversion (1e30 g is finite too); callers bound the count.
+  constexpr double saturated = 1e18;
+  return static_cast<std::size_t>(std::clamp(count, 1.0, saturated));
 }
 
 }  // namespace ugm

@@ -40,6 +40,11 @@ enum class SizeSampling {
   stratified,
 };
 
+// The most particles a specimen may have: 13x the paper's dense specimen (about 15 000), what one
+// machine can simulate in memory and time. The loader refuses experiments beyond it by name;
+// drawing more throws (never a bad_alloc or a crash on any finite mass).
+inline constexpr std::size_t max_dem_particles = 200000;
+
 std::vector<double> sample_diameters(const NumberDistribution& distribution, std::size_t count,
                                      SeededRandom& random, SizeSampling sampling = SizeSampling::stratified);
 

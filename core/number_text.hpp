@@ -6,9 +6,9 @@
 
 namespace ugm {
 
-inline std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", value);
+inline std::string number_text(double value, int significant_digits = 10) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.*g", significant_digits, value);
   return text;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/fragment_model.hpp"
 #include "core/model_registry.hpp"
+#include "core/number_text.hpp"
 #include "core/content_hash.hpp"
 #include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
@@ -19,7 +20,11 @@ namespace ugm {
 
 namespace {
 void require(bool ok, const std::string& name, double value, const std::string& expected) {
-  if (!ok) throw std::invalid_argument("parameter " + name + " = " + std::to_string(value) + ": expected " + expected);
+  if (!ok) throw std::invalid_argument("parameter " + name + " = " + number_text(value) + ": expected " + expected);
+}
+
+void require_option(bool ok, const std::string& option, double value, const std::string& expected) {
+  if (!ok) throw std::invalid_argument(option + " " + number_text(value) + ": expected " + expected);
 }
 }  // namespace
 
@@ -34,6 +39,16 @@ void ModelParameters::validate() const {
   const ModelRegistry registry = builtin_model_registry();
   registry.make_weakening(weakening, {{"cw", cw}});
   registry.make_fragment_model(fragments, {});
+}
+
+void RunOptions::validate() const {
+  if (speed_mm_per_s)
+    require_option(std::isfinite(*speed_mm_per_s) && *speed_mm_per_s > 0.0 && *speed_mm_per_s <= max_head_speed_mm_per_s, "--speed-mm-per-s",
+                   *speed_mm_per_s, "a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s");
+  require_option(time_step_safety > 0.0 && time_step_safety <= 1.0, "--time-step-safety", time_step_safety,
+                 "a fraction of the critical time step in (0, 1]");
+  require_option(record_every_mm > 0.0 && record_every_mm <= 10.0, "record_every_mm", record_every_mm, "a spacing in (0, 10] mm");
+  require_option(threads >= 0, "--threads", threads, "at least 1 thread (0: OpenMP's default)");
 }
 
 nlohmann::ordered_json ModelParameters::to_json() const {
@@ -110,6 +125,7 @@ SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters
 RunResult simulate(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options,
                    const SimulationHooks& hooks) {
   parameters.validate();
+  options.validate();
   if (options.threads > 0) omp_set_num_threads(options.threads);
   RunResult result;
   result.experiment_id = experiment.id;

@@ -47,7 +47,19 @@ struct RunOptions {
   double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
   int threads = 0;                        // 0: OpenMP's default
+
+  // Throws std::invalid_argument naming the option, its value and the range expected: a fixed
+  // speed finite and in (0, max_head_speed_mm_per_s], time_step_safety in (0, 1], record_every_mm
+  // in (0, 10], threads >= 0. Called before anything is recorded.
+  void validate() const;
 };
+
+// Above this the head outruns the specimen in any test here (MODEL.md's quasi-static check fails
+// long before); a typing error, refused rather than simulated.
+inline constexpr double max_head_speed_mm_per_s = 1000.0;
+// A run whose largest inertial number after the preload exceeds this is not quasi-static (MODEL.md
+// §8 aims at 5.5e-4; every shipped run stays below 7e-4): it is recorded as failed, never reused.
+inline constexpr double max_quasi_static_inertial_number = 1e-3;
 
 struct FractureRecord {
   std::uint32_t particle;

@@ -194,8 +194,10 @@ std::vector<double> specimen_diameters(const SpecimenSpec& spec) {
   const double solid_volume = spec.solid_mass_kg / spec.density_kg_m3;
   SeededRandom random(spec.packing_seed);
   if (const auto* equal = std::get_if<EqualSpheres>(&spec.sizes)) {
-    const auto count = static_cast<std::size_t>(std::max(1.0, std::round(solid_volume / sphere_volume(equal->diameter_m))));
-    return std::vector<double>(count, equal->diameter_m);
+    const double count = std::max(1.0, std::round(solid_volume / sphere_volume(equal->diameter_m)));
+    if (!(count <= static_cast<double>(max_dem_particles)))
+      throw std::invalid_argument("specimen: " + std::to_string(count) + " equal spheres; at most " + std::to_string(max_dem_particles));
+    return std::vector<double>(static_cast<std::size_t>(count), equal->diameter_m);
   }
   const NumberDistribution distribution(std::get<VolumeGradation>(spec.sizes));
   return sample_diameters(distribution, particle_count_for_solid_volume(distribution, solid_volume), random);

@@ -21,7 +21,13 @@ add_executable(ugm_unit_tests
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
-catch_discover_tests(ugm_unit_tests)
+# OMP_NUM_THREADS=1: ctest -j2 runs two tests at once on two cores, and two simulations with two
+# OpenMP threads each spin waiting for cores the other holds (two 3 s runs took over 4 minutes;
+# passive waiting instead slows tiny systems 20-fold). One thread per test keeps both cores busy;
+# tests that ask for a thread count (bit-identical runs with 1 and 2 threads) still get it, and
+# results do not depend on it.
+set(test_environment "OMP_NUM_THREADS=1")
+catch_discover_tests(ugm_unit_tests PROPERTIES ENVIRONMENT "${test_environment}")
 
 # The command line, as a user meets it.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
@@ -34,6 +40,8 @@ add_test(NAME cli.gradation_rejects_negative_mass
   COMMAND ${expect} 1 "--mass-g.*-5" ${cli} gradation --fuller-mm 2,16 --mass-g -5)
 add_test(NAME cli.gradation_rejects_bad_table
   COMMAND ${expect} 1 "entry 2.*decrease" ${cli} gradation --sieves-mm 2,4,8 --passing-percent 0,60,50 --mass-g 100)
+add_test(NAME cli.gradation_rejects_too_many_particles
+  COMMAND ${expect} 1 "--mass-g 1e\\+30: about .* particles; at most 200000 can be drawn" ${cli} gradation --fuller-mm 2,16 --mass-g 1e30)
 add_test(NAME cli.unknown_option COMMAND ${expect} 109 "--no-such-option" ${cli} --no-such-option)
 add_test(NAME cli.laws_figure
   COMMAND ${expect} 0 "normal_law.png" ${cli} laws --out ${CMAKE_CURRENT_BINARY_DIR}/laws_figure)
@@ -44,6 +52,32 @@ add_test(NAME cli.simulate_rejects_nonpositive_E COMMAND ${expect} 1 "E_GPa = 0.
 add_test(NAME cli.simulate_rejects_cw_above_one COMMAND ${expect} 1 "cw = 1.5.*0 < cw <= 1" ${cli} simulate --experiment ${mini} --cw 1.5)
 add_test(NAME cli.simulate_rejects_nonpositive_m COMMAND ${expect} 1 "m = -1.*m > 0" ${cli} simulate --experiment ${mini} --m -1)
 add_test(NAME cli.simulate_rejects_negative_friction COMMAND ${expect} 1 "mu = -0.1.*mu >= 0" ${cli} simulate --experiment ${mini} --mu -0.1)
+# Run options are checked before the run database is touched (EXPECT_NO_FILE: no database file).
+set(opt_db ${CMAKE_CURRENT_BINARY_DIR}/option_checks/runs.sqlite)
+foreach(case_and_pattern
+    "speed_nan|105|--speed-mm-per-s nan|--speed-mm-per-s: value nan: expected a head speed in \\(0, 1000\\] mm/s"
+    "speed_zero|105|--speed-mm-per-s 0|--speed-mm-per-s: value 0: expected a head speed in \\(0, 1000\\] mm/s\n"
+    "speed_huge|105|--speed-mm-per-s 1e6|--speed-mm-per-s: value 1e6: expected a head speed"
+    "threads_zero|105|--threads 0|--threads: value 0: expected a whole number of threads >= 1"
+    "time_step_safety|1|--time-step-safety 2|--time-step-safety 2: expected a fraction of the critical time step in \\(0, 1\\]"
+    "cache_unwritable|1|--cache /proc/ugmcalib-no-cache|packing cache folder \\(--cache\\) '/proc/ugmcalib-no-cache' cannot be created")
+  string(REPLACE "|" ";" parts "${case_and_pattern}")
+  list(GET parts 0 case)
+  list(GET parts 1 status)   # 105: CLI11's validation error; 1: ours
+  list(GET parts 2 option)
+  list(GET parts 3 pattern)
+  separate_arguments(option_args UNIX_COMMAND "${option}")
+  add_test(NAME cli.simulate_rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${opt_db} ${expect} ${status} "${pattern}"
+            ${cli} simulate --experiment ${mini} --db ${opt_db} --quiet ${option_args})
+endforeach()
+# The cap is applied while the options are read: a bad second option ends the command before any
+# simulation, which keeps the test from running on every core beside the other tests.
+add_test(NAME cli.simulate_caps_threads
+  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${opt_db} ${expect} 1 "warning: --threads 100000 is more than the [0-9]+ hardware threads; using [0-9]+.*--time-step-safety 2"
+          ${cli} simulate --experiment ${mini} --db ${opt_db} --quiet --threads 100000 --time-step-safety 2)
+add_test(NAME cli.simulate_records_a_fast_run_as_failed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/not_quasi_static_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/not_quasi_static)
 add_test(NAME cli.simulate_rejects_pmax_below_preload
   COMMAND ${expect} 1 "experiment.json: field 'test.pmax_kN': value 0.2.*preload"
           ${cli} simulate --experiment ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_bad_pmax)
@@ -64,7 +98,25 @@ foreach(case_and_pattern
     "mass_sum|experiment.json: field 'repetitions\\[0\\].sieve_after_g': masses sum to 1350 g.*1450 g.*within 1 %"
     "passing_decreases|experiment.json: field 'gradation.passing_percent\\[3\\]': value 40 after 60"
     "displacement_kind|experiment.json: field 'repetitions\\[0\\].curve.displacement': value \"stroke\"; expected \"piston\" or \"compression\""
-    "path_escapes|experiment.json: field 'repetitions\\[0\\].curve.file': value \"../missing_column/r1_curve.csv\" leaves the experiment's folder")
+    "path_escapes|experiment.json: field 'repetitions\\[0\\].curve.file': value \"../missing_column/r1_curve.csv\" leaves the experiment's folder"
+    # Hardening (issue 13): ids that would name files outside the output folder or reach gnuplot
+    # as syntax, masses and sizes the mould cannot hold, magnitudes no test reaches, silent misreads.
+    "id_escapes|experiment.json: field 'id': value \"x/../../../../escaped\" cannot name the files made from it; expected .*letters, digits"
+    "id_gnuplot|experiment.json: field 'id': value \"x' ; system\\(\"touch PWNED\"\\) ; '\" cannot name the files"
+    "mass_overflow|experiment.json: field 'specimen.mass_g': value 1e\\+308 g: its solid volume inf cm3 does not fit the mould \\(1610 cm3\\) at a porosity of 0.3; expected at most 2987 g"
+    "mass_too_large|experiment.json: field 'specimen.mass_g': value 15000 g: its solid volume 5660 cm3 does not fit the mould \\(1610 cm3\\).*at most 2987 g"
+    "too_many_particles|experiment.json: field 'specimen.mass_g': value 1450 g with specimen.dem.diameter_mm 0.2 mm makes about 130627170 particles; expected at most 200000"
+    "mass_json_overflow|experiment.json: not valid JSON \\(.*number overflow parsing '1e400'"
+    "decimal_comma|r1_curve.csv: line 2: '0,000,1,000' has 4 fields; expected 2 as in the header"
+    "duplicate_column|r1_curve.csv: line 1: column 3 'force_kN' repeats column 2"
+    "force_magnitude|r1_curve.csv: line 3: column 'force_kN': value 1e306; expected at most 10000 kN"
+    "displacement_magnitude|r1_curve.csv: line 3: column 'displacement_mm': value 1e308; expected a magnitude of at most 1000 mm"
+    "negative_compliance|experiment.json: field 'test.machine_compliance_mm_per_N': value -8.22e-06 mm/N; expected a compliance >= 0"
+    "duplicate_repetition_id|experiment.json: field 'repetitions\\[1\\].id': value \"r1\" is also the id of repetitions\\[0\\]"
+    "duplicate_curve|experiment.json: field 'repetitions\\[1\\].curve.file': value \"r1_curve.csv\" is also the curve of repetitions\\[0\\]"
+    "passing_above_100|experiment.json: field 'gradation.passing_percent\\[4\\]': value 120; expected 0 <= passing <= 100 %"
+    "sieves_decrease|experiment.json: field 'gradation.sieves_mm\\[3\\]': value 8 mm; expected openings .* strictly increasing"
+    "head_wider|experiment.json: field 'mould.head_diameter_mm': value 120 mm is wider than the mould")
   string(FIND "${case_and_pattern}" "|" bar)
   string(SUBSTRING "${case_and_pattern}" 0 ${bar} case)
   math(EXPR rest "${bar} + 1")
@@ -76,6 +128,10 @@ foreach(case_and_pattern
   add_test(NAME cli.synth_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/${case} ${expect} 1 "${bad}/${case}/"
             ${cli} synth --experiment ${bad}/${case} --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/${case} --quiet)
+endforeach()
+foreach(mode gnuplot_text path_id fifo bom_and_long_line compliance_warning)
+  add_test(NAME hostile.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs_test.sh ${mode} ${cli}
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/experiments ${CMAKE_CURRENT_BINARY_DIR}/hostile_${mode})
 endforeach()
 add_test(NAME cli.experiments_list COMMAND ${expect} 0 "single_35kN +equal 13 mm spheres +35.0 +3 +synthetic"
          ${cli} experiments list --experiments-root ${PROJECT_SOURCE_DIR}/experiments)
@@ -90,7 +146,7 @@ add_test(NAME cli.synth_rejects_bad_parameter
           ${cli} synth --experiment ${mini} --cw 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw --quiet)
 
 # The run database across processes: concurrent writers, a killed simulation, reuse timing.
-foreach(mode concurrent sigkill reuse)
+foreach(mode concurrent sigkill reuse first_use_race damaged read_only sql_limits)
   add_test(NAME db.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/db_process_tests.sh ${mode} ${cli} ${mini}
                                    ${CMAKE_CURRENT_BINARY_DIR}/db_${mode})
 endforeach()
@@ -148,3 +204,6 @@ add_test(NAME cli.report_reproduction_rejects_fit_of_absent_experiment
   COMMAND ${expect} 1 "fitted on '.*', which is not among the report's experiments" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${CMAKE_SOURCE_DIR}/experiments/single_20kN --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
 add_test(NAME cli.report_reproduction_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
+
+get_property(cli_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${cli_tests} PROPERTIES ENVIRONMENT "${test_environment}")

@@ -36,4 +36,15 @@ for key in objective E_GPa sigma_w_MPa cw; do
   b=$(grep -A1 "\"$key\"" resumed/fit_mini_equal.json | head -2 | tr -d ' \n')
   [ "$a" = "$b" ] || fail "$key differs: $a vs $b"
 done
+# The fit names its runs by key as well as by id: the optimum's runs of the uninterrupted fit are
+# found in the other database, where their ids differ.
+keys=$(sed -n '/"optimum_run_keys": \[/,/\]/p' whole/fit_mini_equal.json | grep -o '[0-9a-f]\{64\}')
+[ "$(wc -w <<<"$keys")" -eq 2 ] || fail "expected 2 optimum run keys (2 seeds), found: $keys"
+for key in $keys; do
+  n=$("$cli" runs sql --db resumed.sqlite "SELECT count(*) FROM runs WHERE simulation_key = '$key' AND status = 'done'" | tail -1)
+  [ "$n" -ge 1 ] || fail "optimum run $key of whole.sqlite is not in resumed.sqlite"
+done
+n_ids=$(sed -n '/"run_ids": \[/,/\]/p' whole/fit_mini_equal.json | grep -c '^ *[0-9]')
+n_keys=$(sed -n '/"run_keys": \[/,/\]/p' whole/fit_mini_equal.json | grep -c '[0-9a-f]\{64\}')
+[ "$n_ids" -eq "$n_keys" ] || fail "$n_ids run ids but $n_keys run keys"
 echo "resumed: $before runs recorded before the kill, $second simulated after it, $total in the uninterrupted fit; same result"

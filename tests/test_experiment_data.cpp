@@ -3,10 +3,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "calib/measured_band.hpp"
+#include "calib/objective.hpp"
 #include "core/experiment.hpp"
 
 #include "tests/test_paths.hpp"
@@ -99,4 +101,33 @@ TEST_CASE("a repetition needs both sieve arrays or neither", "[data]") {
             "repetitions": [{"id": "r1", "sieve_before_g": [0, 100, 0]}]})");
   CHECK_THROWS_WITH(ugm::load_experiment(dir.string()),
                     Catch::Contains("repetitions[0].sieve_after_g") && Catch::Contains("missing while the other sieve array is given"));
+}
+
+TEST_CASE("the repetitions' own scatter stays apart from the pooled and floored scale", "[data]") {
+  // handmade_lab: two repetitions. Pooling with two made-up seed runs changes the scale the
+  // residuals use, never what is reported as measured (build 3cb30b8 reported the pooled Bg sd as
+  // measured in the fit file).
+  const ugm::Experiment e = ugm::load_experiment((fixtures / "handmade_lab").string());
+  ugm::ObjectiveSpec spec;
+  ugm::MeasuredTargets t = ugm::measured_targets(e, spec, 2);
+  std::vector<double> bg;
+  for (const auto& r : e.repetitions) bg.push_back(*r.bg_percent);
+  const double measured_sd = std::abs(bg[0] - bg[1]) / std::sqrt(2.0);
+  CHECK(t.bg_measured_sd_percent == Approx(measured_sd).epsilon(1e-12));
+  std::vector<ugm::RunResult> seeds(2);
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    seeds[k].bg_percent = 1.0 + 8.0 * double(k);  // a seed scatter far above the measured one
+    for (int i = 0; i <= 100; ++i)
+      seeds[k].compression.curve.push_back({1e-4 * i * (1.0 + 0.5 * double(k)), 400.0 * i, 0.0, 0.0, 0.0, 0, false});
+  }
+  const std::vector<double> measured_levels_sd = t.compression_measured_sd_m;
+  ugm::pool_with_seed_scatter(t, spec, seeds);
+  CHECK(t.bg_measured_sd_percent == Approx(measured_sd).epsilon(1e-12));
+  CHECK(t.bg_sd_percent > 2.0 * measured_sd);
+  CHECK(t.compression_measured_sd_m == measured_levels_sd);
+  const nlohmann::ordered_json j = t.to_json();
+  CHECK(j["bg_measured_sd_percent"].get<double>() == Approx(measured_sd).epsilon(1e-12));
+  CHECK(j["bg_sd_used_percent"].get<double>() == Approx(t.bg_sd_percent));
+  CHECK(j["levels"][0]["compression_measured_sd_mm"].get<double>() == Approx(1e3 * measured_levels_sd[0]));
+  CHECK(j["levels"][0]["compression_sd_used_mm"].get<double>() == Approx(1e3 * t.compression_sd_m[0]));
 }

@@ -113,3 +113,16 @@ TEST_CASE("E moves the initial stiffness and sigma_w moves Bg (one-at-a-time ela
   CHECK(std::abs(e.initial_stiffness.value) > std::abs(sw.initial_stiffness.value));
   CHECK(sw.bg.value < -2.0 * sw.bg.stderr_);
 }
+
+TEST_CASE("a finding about fitted parameters holds only when each was measured and holds", "[findings]") {
+  using P = ugm::ParameterAgainstPaper;
+  const P e_holds{"E_GPa", 45.0, std::pair{30.0, 60.0}}, s_holds{"sigma_w_MPa", 300.0, std::pair{200.0, 400.0}};
+  CHECK(ugm::paper_values_verdict({e_holds, s_holds}).rfind("yes", 0) == 0);
+  // Cw without an interval: not shown, never "yes" (the reproduction row 1 of build 3cb30b8 said yes).
+  const std::string unmeasured = ugm::paper_values_verdict({e_holds, s_holds, P{"cw", 0.3, std::nullopt}});
+  CHECK(unmeasured.rfind("not shown", 0) == 0);
+  CHECK(unmeasured.find("cw not identifiable") != std::string::npos);
+  // An interval that excludes the value says no, naming it, whatever else is missing.
+  const std::string excluded = ugm::paper_values_verdict({P{"E_GPa", 45.0, std::pair{50.0, 60.0}}, s_holds, P{"cw", 0.3, std::nullopt}});
+  CHECK(excluded.rfind("no (the interval of E_GPa", 0) == 0);
+}

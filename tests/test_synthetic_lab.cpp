@@ -10,6 +10,7 @@
 
 #include "calib/measured_band.hpp"
 #include "calib/synthetic_lab.hpp"
+#include "core/physics_version.hpp"
 
 #include "tests/test_paths.hpp"
 
@@ -107,6 +108,9 @@ TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance",
   CHECK(recovered.parameters.sigma_w_MPa == 250.0);
   CHECK(recovered.lab.noise_seed == 7);
   CHECK(recovered.packing_seeds == spec.packing_seeds);
+  // The provenance names the physics and the packing generator the data were made under.
+  CHECK(made.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
+  CHECK(made.raw["provenance"]["generator"]["packing_version"] == ugm::packing_generator_version);
   ugm::SynthSpec again = recovered;
   again.run.cache_dir = scratch("cache_regenerate_fresh");  // from scratch: the packings too
   ugm::synthesise(made, again, second);
@@ -124,6 +128,14 @@ TEST_CASE("the shipped single_20kN dataset regenerates exactly from its provenan
   for (const auto& rep : data.repetitions)
     CHECK(slurp(out / rep.curve_file.filename()) == slurp(rep.curve_file));
   CHECK(without_code_version(out / "experiment.json") == without_code_version(data.definition_file));
+}
+
+TEST_CASE("every shipped synthetic dataset records the physics it was made under", "[synth][shipped]") {
+  for (const char* id : {"single_35kN", "single_20kN", "dense_35kN", "dense_50kN"}) {
+    const ugm::Experiment data = ugm::load_experiment((shipped / id).string());
+    INFO(id);
+    CHECK(data.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
+  }
 }
 
 TEST_CASE("regeneration refuses a dataset that synth did not make", "[synth]") {
