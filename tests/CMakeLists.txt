@@ -189,6 +189,16 @@ add_test(NAME cli.validate_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
 add_test(NAME scatter.study_and_reuse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scatter_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush ${CMAKE_CURRENT_BINARY_DIR}/scatter_work)
+# A study that could not write its results would be left done with nothing on disk: the output
+# folder is proven writable before the study begins (no study row, no database file).
+add_test(NAME cli.scatter_rejects_unwritable_out
+  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/scatter_unwritable.sqlite
+          ${expect} 1 "output folder '/proc/ugmcalib-no-out' cannot be created"
+          ${cli} scatter --experiment ${handmade} --seeds 2 --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_unwritable.sqlite)
+add_test(NAME cli.validate_rejects_unwritable_out
+  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/validate_unwritable.sqlite
+          ${expect} 1 "output folder '/proc/ugmcalib-no-out' cannot be created"
+          ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_unwritable.sqlite)
 add_test(NAME cli.scatter_rejects_one_seed
   COMMAND ${expect} 1 "--seeds 1: a scatter needs at least 2 seeds" ${cli} scatter --experiment ${handmade} --seeds 1 --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
 add_test(NAME cli.scatter_rejects_unknown_vary
