@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
 #include "calib/run_queries.hpp"
 #include "core/units.hpp"
 
@@ -212,8 +213,8 @@ void add_runs_command(CLI::App& app) {
   add_db_option(*sql, *qo);
   sql->add_option("query", *query, "the SELECT statement")->required();
   sql->add_flag("--json", *query_json, "print rows as JSON objects");
-  sql->add_option("--timeout", limits->timeout_s, "stop the query after this many seconds")->capture_default_str()->check(CLI::PositiveNumber);
-  sql->add_option("--limit", limits->max_rows, "refuse a result of more rows than this")->capture_default_str()->check(CLI::PositiveNumber);
+  sql->add_option("--timeout", limits->timeout_s, "stop the query after this many seconds")->capture_default_str()->check(positive_number());
+  sql->add_option("--limit", limits->max_rows, "refuse a result of more rows than this")->capture_default_str()->check(positive_number());
   sql->callback([qo, query, query_json, limits] {
     const QueryTable t = read_only_query(existing_db(*qo), *query, *limits);
     if (*query_json) {

@@ -66,6 +66,17 @@ void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& 
           "MM_PER_S", "speed"));
 }
 
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) return "value " + text.substr(0, 40) + ": expected a number > 0";
+        return "";
+      },
+      "NUMBER > 0", "positive");
+}
+
 void check_run_options(const RunOptions& options) {
   options.validate();
   require_writable_folder(options.cache_dir, "packing cache folder (--cache)");

@@ -9,6 +9,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace ugm::apps {
@@ -22,6 +23,10 @@ void add_threads_option(CLI::App& command, int& threads, const std::string& desc
 
 // --speed-mm-per-s: a finite head speed in (0, max_head_speed_mm_per_s]; nan, 0 and 1e6 refused.
 void add_speed_option(CLI::App& command, double& speed_mm_per_s, const std::string& description);
+
+// A CLI11 check for a finite number > 0 whose message is short: CLI::PositiveNumber prints its
+// range up to 1.8e308 in 309 digits.
+CLI::Validator positive_number();
 
 // Every run option checked, and the packing cache folder proven writable, before a command opens
 // the run database: a bad option must not leave a `failed` row behind.

@@ -157,6 +157,9 @@ foreach(statement "DELETE FROM runs" "UPDATE runs SET cw = 1" "DROP TABLE runs" 
   set_tests_properties(cli.runs_sql_refuses_${name} PROPERTIES DEPENDS db.reuse)
 endforeach()
 
+add_test(NAME cli.runs_sql_rejects_zero_timeout
+  COMMAND ${expect} 105 "--timeout: value 0: expected a number > 0\nRun with" ${cli} runs sql --db ${CMAKE_CURRENT_BINARY_DIR}/db_reuse/runs.sqlite --timeout 0 "SELECT 1")
+set_tests_properties(cli.runs_sql_rejects_zero_timeout PROPERTIES DEPENDS db.reuse)
 # fit: bad input before any simulation, from the command line.
 set(handmade ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab)
 add_test(NAME cli.fit_rejects_start_outside_bounds

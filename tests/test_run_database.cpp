@@ -3,6 +3,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <vector>
+
 #include <filesystem>
 #include <fstream>
 
@@ -141,4 +147,38 @@ TEST_CASE("runs sql refuses anything but one read-only SELECT", "[db]") {
   CHECK(t.columns[0] == "n");
   CHECK(t.rows[0][0] == 0);
   CHECK(ugm::RunDatabase::schema_version_of(file) == ugm::run_database_schema_version);
+}
+
+TEST_CASE("processes that create one database at the same moment all open it", "[db]") {
+  // Four processes released at one instant open a file that does not exist yet, 20 times. The
+  // switch of a new file to WAL takes an exclusive lock outside SQLite's busy handler, and failed
+  // one of two `simulate`s with "database is locked" in 3 of 17 pairs before it was retried.
+  const fs::path dir = scratch("first_use");
+  constexpr int rounds = 20, processes = 4;
+  int failures = 0;
+  for (int round = 0; round < rounds; ++round) {
+    const fs::path file = dir / ("race" + std::to_string(round) + ".sqlite");
+    const auto start = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    std::vector<pid_t> children;
+    for (int p = 0; p < processes; ++p) {
+      const pid_t child = fork();
+      if (child == 0) {
+        while (std::chrono::steady_clock::now() < start) {
+        }
+        try {
+          ugm::RunDatabase db(file);
+          _exit(0);
+        } catch (...) {
+          _exit(1);
+        }
+      }
+      children.push_back(child);
+    }
+    for (pid_t child : children) {
+      int status = 0;
+      waitpid(child, &status, 0);
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failures;
+    }
+  }
+  CHECK(failures == 0);
 }
