@@ -53,29 +53,28 @@ void add_threads_option(CLI::App& cmd, int& threads, const std::string& descript
           "THREADS >= 1", "threads"));
 }
 
-void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& description) {
-  cmd.add_option("--speed-mm-per-s", speed_mm_per_s, description)
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            char* end = nullptr;
-            const double v = std::strtod(text.c_str(), &end);
-            if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0) || v > max_head_speed_mm_per_s)
-              return "value " + text.substr(0, 40) + ": expected a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s";
-            return "";
-          },
-          "MM_PER_S", "speed"));
-}
-
-CLI::Validator positive_number() {
+namespace {
+// A check for a finite number in (0, upper] that says so briefly (CLI11's own prints its range in
+// 309 digits).
+CLI::Validator number_in(double upper, const std::string& expected, const std::string& name) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [upper, expected](std::string& text) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) return "value " + text.substr(0, 40) + ": expected a number > 0";
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(v) || !(v > 0.0) || v > upper)
+          return "value " + text.substr(0, 40) + ": expected " + expected;
         return "";
       },
-      "NUMBER > 0", "positive");
+      name, name);
 }
+}  // namespace
+
+void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& description) {
+  cmd.add_option("--speed-mm-per-s", speed_mm_per_s, description)
+      ->check(number_in(max_head_speed_mm_per_s, "a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s", "MM_PER_S"));
+}
+
+CLI::Validator positive_number() { return number_in(HUGE_VAL, "a number > 0", "NUMBER > 0"); }
 
 void check_run_options(const RunOptions& options) {
   options.validate();

@@ -48,8 +48,10 @@ int main(int argc, char** argv) {
     truth = ugm::ModelParameters::from_json(data.raw["provenance"]["generator"]["parameters"], "provenance.generator.parameters");
     known_truth = true;
   }
+  // The database as the user named it; the default is a scratch file whose machine path means nothing elsewhere.
+  const std::string database_text = argc > 4 ? std::string(argv[4]) : std::string("a scratch database in the temporary folder");
   std::printf("experiment %s, K = %d, at most %d evaluations, start at Table 3, database %s\n\n", data.id.c_str(), seeds, max_evals,
-              database.string().c_str());
+              database_text.c_str());
   std::printf("%-11s %9s %6s %13s %8s %8s  %-34s %s\n", "algorithm", "objective", "evals", "within 5 % at", "DEM runs", "wall s",
               "E GPa / sigma_w MPa / Cw", known_truth ? "|answer - truth| / se" : "");
   for (const char* algorithm : {"bobyqa", "sbplx", "cobyla", "neldermead"}) {

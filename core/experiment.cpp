@@ -110,8 +110,7 @@ std::filesystem::path curve_path_inside(const FieldReader& read, const std::file
 double sum_of(const std::vector<double>& values) { return std::accumulate(values.begin(), values.end(), 0.0); }
 
 double mould_volume_mm3(const Experiment& e) {
-  constexpr double pi = 3.14159265358979323846;
-  return pi / 4.0 * e.mould_inner_diameter_mm * e.mould_inner_diameter_mm * e.mould_height_mm;
+  return M_PI / 4.0 * e.mould_inner_diameter_mm * e.mould_inner_diameter_mm * e.mould_height_mm;
 }
 
 // A mass the mould cannot hold even at the porosity of a dense random packing is a typing or unit
@@ -120,7 +119,7 @@ void check_mass_fits_mould(const FieldReader& read, const Experiment& e, double 
   const double solid_mm3 = mass_g / (e.density_kg_m3 * 1e-6);  // kg/m3 -> g/mm3 is 1e-6
   const double mould_mm3 = mould_volume_mm3(e);
   const double limit_g = (1.0 - min_specimen_porosity) * mould_mm3 * e.density_kg_m3 * 1e-6;
-  if (!(solid_mm3 <= (1.0 - min_specimen_porosity) * mould_mm3))
+  if (!(mass_g <= limit_g))
     read.fail(field, "value " + number_text(mass_g) + " g: its solid volume " + number_text(solid_mm3 / 1e3, 4) + " cm3 does not fit the mould (" +
                          number_text(mould_mm3 / 1e3, 4) + " cm3) at a porosity of " + number_text(min_specimen_porosity) +
                          "; expected at most " + number_text(limit_g, 4) + " g at density " + number_text(e.density_kg_m3) + " kg/m3");
@@ -225,9 +224,8 @@ void check_particle_count(const FieldReader& read, const Experiment& e) {
   double count = 0.0;
   std::string source;
   if (e.dem.kind == DemRepresentation::Kind::equal) {
-    constexpr double pi = 3.14159265358979323846;
     const double d = units::mm_to_m(e.dem.diameter_mm);
-    count = solid_m3 / (pi / 6.0 * d * d * d);
+    count = solid_m3 / (M_PI / 6.0 * d * d * d);
     source = "specimen.dem.diameter_mm " + number_text(e.dem.diameter_mm) + " mm";
   } else {
     std::vector<double> sieves_m, passing;
