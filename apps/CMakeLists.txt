@@ -3,6 +3,7 @@ add_executable(ugmcalib
   command_gradation.cpp
   command_laws.cpp
   command_simulate.cpp
+  command_prepare.cpp
   run_outputs.cpp
   command_report.cpp
   command_report_reproduction.cpp

@@ -13,6 +13,7 @@
 #include "apps/commands.hpp"
 #include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
+#include "calib/curve_scatter.hpp"
 #include "calib/measured_band.hpp"
 #include "core/experiment.hpp"
 #include "core/input_file.hpp"
@@ -150,7 +151,10 @@ void show(const ShowOptions& o) {
         {"bg", {{"count", band.bg.count}, {"mean_percent", band.bg.mean_percent}, {"min_percent", band.bg.min_percent},
                 {"max_percent", band.bg.max_percent}, {"stddev_percent", band.bg.stddev_percent}}},
         {"band", band_json}};
-    std::cout << out.dump(2) << "\n";
+    nlohmann::ordered_json with_deviation = out;
+    const auto deviation = repetitions_deviation(e);
+    with_deviation["curve_deviation_from_mean_percent"] = deviation ? nlohmann::ordered_json(100.0 * deviation->median) : nlohmann::ordered_json(nullptr);
+    std::cout << with_deviation.dump(2) << "\n";
   } else {
     std::printf("%s: %s\n  provenance %s; %s; %.1f g; Pmax %.1f kN; machine compliance %.3g mm/N\n", e.id.c_str(),
                 printable(e.description).c_str(), printable(e.provenance_kind).c_str(), gradation_text(e).c_str(), e.mass_g, e.pmax_kN,
@@ -165,6 +169,9 @@ void show(const ShowOptions& o) {
     if (band.bg.count > 0)
       std::printf("  Bg: mean %.3f %%, min %.3f, max %.3f, standard deviation %.3f (%zu repetitions)\n", band.bg.mean_percent,
                   band.bg.min_percent, band.bg.max_percent, band.bg.stddev_percent, band.bg.count);
+    if (const auto deviation = repetitions_deviation(e))
+      std::printf("  curves: the softest and stiffest deviate from the mean curve by up to %.1f %% above 20 %% of Pmax%s\n",
+                  100.0 * deviation->median, deviation->triples > 1 ? " (median over every three repetitions)" : "");
     if (!band.points.empty()) {
       std::printf("\n  %14s %9s %9s %9s %9s %5s\n", "compression mm", "mean kN", "min kN", "max kN", "sd kN", "reps");
       const std::size_t stride = std::max<std::size_t>(1, band.points.size() / 8);

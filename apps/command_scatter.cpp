@@ -17,6 +17,8 @@
 #include "calib/seed_scatter.hpp"
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
+#include "core/number_text.hpp"
+#include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 
 namespace ugm::apps {
@@ -28,6 +30,7 @@ struct ScatterOptions {
   ScatterSpec spec;
   std::string db, out = "results";
   bool quiet = false, json = false;
+  double speed_mm_per_s = 0.0;
 };
 
 void draw_scatter(const nlohmann::ordered_json& j, const std::filesystem::path& dir) {
@@ -67,7 +70,44 @@ void draw_scatter(const nlohmann::ordered_json& j, const std::filesystem::path& 
   draw(figure, dir);
 }
 
-void run(const ScatterOptions& o) {
+// Every seed's loading path (first m), the paper's scatter measure in the title; and, beside it,
+// the compression at Pmax of each seed against how far its top stood out (the lead of issue 14).
+void draw_anatomy(const nlohmann::ordered_json& j, const std::vector<LoadingCurve>& curves, const std::filesystem::path& dir) {
+  GnuplotFigure figure;
+  figure.name = "scatter_" + j["experiment"].get<std::string>() + "_anatomy";
+  figure.csv = "series,seed,compression_mm,force_kN,top_protrusion_mm,compression_at_pmax_mm\n";
+  char row[200];
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    for (std::size_t i = 0; i < curves[k].force_N.size(); ++i) {
+      std::snprintf(row, sizeof row, "curve,%zu,%.5f,%.5f,,\n", k + 1, 1e3 * curves[k].compression_m[i], 1e-3 * curves[k].force_N[i]);
+      figure.csv += row;
+    }
+  for (const auto& seed : j["anatomy"]["seeds"]) {
+    std::snprintf(row, sizeof row, "seed,%llu,,,%.5f,%.5f\n", static_cast<unsigned long long>(seed["packing_seed"].get<std::uint64_t>()),
+                  seed["top_protrusion_mm"].get<double>(), seed["compression_at_pmax_mm"].get<double>());
+    figure.csv += row;
+  }
+  const auto& d = j["by_m"].front()["curve_deviation_from_mean"];
+  char measure[200] = "fewer than 3 seeds";
+  if (!d.is_null())
+    std::snprintf(measure, sizeof measure, "deviation from the mean curve, median over %d triples %.0f %% (%.0f-%.0f %%)", d["triples"].get<int>(),
+                  d["median_percent"].get<double>(), d["min_percent"].get<double>(), d["max_percent"].get<double>());
+  const std::string csv = gnuplot_string(figure.name + ".csv");
+  figure.script_body = "set terminal pngcairo size 1400,560 noenhanced font 'Sans,10'\nset output " + gnuplot_string(figure.name + ".png") +
+                       "\nset multiplot layout 1,2 title " +
+                       gnuplot_string(j["experiment"].get<std::string>() + ", " + std::to_string(curves.size()) + " seeds (" +
+                                      j["vary"].get<std::string>() + "): " + measure) +
+                       "\nset xlabel 'compression (mm)'\nset ylabel 'force (kN)'\nset key off\n"
+                       "plot for [k=1:" + std::to_string(curves.size()) + "] " + csv +
+                       " using 3:(strcol(1) eq 'curve' && $2 == k ? $4 : NaN) with lines lw 1.5 title sprintf('seed %d', k)\n"
+                       "set xlabel 'top protrusion above the median surface (mm)'\nset ylabel 'compression at Pmax (mm)'\n"
+                       "plot " + csv + " using 5:(strcol(1) eq 'seed' ? $6 : NaN) with points pt 7 ps 1.2 lc rgb '#2040a0'\n"
+                       "unset multiplot\n";
+  draw(figure, dir);
+}
+
+void run(ScatterOptions o) {
+  if (o.speed_mm_per_s > 0.0) o.spec.run.speed_mm_per_s = o.speed_mm_per_s;
   o.spec.validate();
   const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
   const ModelParameters parameters = o.params.empty() ? ModelParameters{} : parameters_from_fit_file(o.params);
@@ -77,7 +117,9 @@ void run(const ScatterOptions& o) {
   const std::filesystem::path db_path = default_run_database_path(o.db);
   RunDatabase db(db_path);
   const std::int64_t study = db.begin_study("scatter", experiment.id,
-                                            {{"params", o.params}, {"seeds", o.spec.seeds}, {"vary", o.spec.vary}, {"m", o.spec.m_values}});
+                                            {{"params", o.params}, {"seeds", o.spec.seeds}, {"vary", o.spec.vary}, {"m", o.spec.m_values},
+                                             {"preparation", preparation_json(o.spec.run.preparation)},
+                                             {"speed_mm_per_s", o.speed_mm_per_s > 0.0 ? nlohmann::json(o.speed_mm_per_s) : nlohmann::json(nullptr)}});
   ScatterStudy s;
   try {
     s = seed_scatter_study(db_path, experiment, parameters, o.spec, [&](const std::string& line) {
@@ -98,6 +140,7 @@ void run(const ScatterOptions& o) {
   try {
     write_file_atomically(file, j.dump(2) + "\n");
     draw_scatter(j, dir);
+    draw_anatomy(j, s.curves, dir);
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", std::string("results not written: ") + error.what()}});
     throw;
@@ -124,6 +167,30 @@ void run(const ScatterOptions& o) {
   if (!mb.is_null())
     std::printf("%6s %9.3f %8.3f %8.3f %8.3f %8.3f\n", "meas.", mb["mean"].get<double>(), mb["sd"].get<double>(), mb["min"].get<double>(),
                 mb["max"].get<double>(), mb["range"].get<double>());
+  for (const auto& r : j["by_m"]) {
+    const auto& d = r["curve_deviation_from_mean"];
+    if (d.is_null()) continue;
+    std::printf("m %g: curves deviate from their mean by %.1f %% (median over %d triples; %.1f-%.1f %%)", r["m"].get<double>(),
+                d["median_percent"].get<double>(), d["triples"].get<int>(), d["min_percent"].get<double>(), d["max_percent"].get<double>());
+    const auto& md = j["measured"]["curve_deviation_from_mean"];
+    if (!md.is_null()) std::printf("; measured repetitions %.1f %%", md["median_percent"].get<double>());
+    std::printf("\n");
+  }
+  std::printf("%-8s %9s %9s %10s %8s %12s %8s %12s %8s %6s %6s\n", "seed", "porosity", "at preload", "top out mm", "coord.", "handover mm/s",
+              "mu_dep", "u(Pmax) mm", "Bg %", "head", "early");
+  auto cell = [](const nlohmann::ordered_json& v) { return v.is_null() ? std::string("n/a") : number_text(v.get<double>()).substr(0, 7); };
+  for (const auto& seed : j["anatomy"]["seeds"])
+    std::printf("%-8s %9s %9s %10s %8s %12s %8s %12s %8s %6s %6s\n",
+                (std::to_string(seed["packing_seed"].get<std::uint64_t>()) + "/" + std::to_string(seed["strength_seed"].get<std::uint64_t>())).c_str(),
+                cell(seed["porosity_to_surface"]).c_str(), cell(seed["porosity_at_preload"]).c_str(), cell(seed["top_protrusion_mm"]).c_str(),
+                cell(seed["coordination_number"]).c_str(), cell(seed["handover_rms_speed_mm_per_s"]).c_str(), cell(seed["deposition_friction"]).c_str(),
+                cell(seed["compression_at_pmax_mm"]).c_str(), cell(seed["bg_percent"]).c_str(), cell(seed["head_contacts_at_preload"]).c_str(),
+                cell(seed["fractures_below_20pct_pmax"]).c_str());
+  std::printf("(head: spheres touching the head at the preload; early: fractures before 20 %% of Pmax)\n");
+  std::printf("correlation with u(Pmax) / with Bg:");
+  for (const auto& [name, c] : j["anatomy"]["correlations"].items())
+    std::printf(" %s %s / %s;", name.c_str(), cell(c["with_compression_at_pmax"]).c_str(), cell(c["with_bg"]).c_str());
+  std::printf("\n");
   std::printf("%d DEM runs simulated, %d reused; wrote %s\n", s.simulated, s.reused, file.string().c_str());
 }
 
@@ -139,6 +206,8 @@ void add_scatter_command(CLI::App& app) {
   cmd->add_option("--vary", o->spec.vary, "strength (packing seed 1), packing (strength seed 1) or both")->capture_default_str();
   cmd->add_option("--m", o->spec.m_values, "Weibull moduli, comma-separated (default: the parameter set's)")->delimiter(',');
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
+  add_preparation_options(*cmd, o->spec.run.preparation);
+  add_speed_option(*cmd, o->speed_mm_per_s, "fixed head speed; default: controlled by the inertial number");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of scatter_<experiment>.json and its plot")->capture_default_str();

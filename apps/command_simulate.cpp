@@ -107,6 +107,7 @@ void add_simulate_command(CLI::App& app) {
                    "fixed head speed; default: controlled so the inertial number stays near " + number_text(ugm::default_target_inertial_number));
   cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
   add_threads_option(*cmd, o->run.threads, "OpenMP threads (default: all)");
+  add_preparation_options(*cmd, o->run.preparation);
   cmd->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--out", o->out, "folder for curve.csv, fractures.csv, summary.json (and snapshots)");
   cmd->add_flag("--vtk", o->vtk, "write ParaView snapshots (.vtp) at the preload, each quarter of Pmax, the peak and the end");

@@ -25,6 +25,7 @@ struct SynthOptions {
   std::vector<std::uint64_t> packing_seeds, strength_seeds;
   SynthSpec spec = default_synth_spec(3);
   bool quiet = false;
+  bool current_preparation = false;
 };
 
 void run(SynthOptions o) {
@@ -33,6 +34,9 @@ void run(SynthOptions o) {
   if (!o.regenerate.empty()) {
     definition = load_experiment_and_warn(o.regenerate, o.experiments_root);
     spec = synth_spec_from_provenance(definition);
+    // A dataset made before issue 14 records no preparation and regenerates from packing-v2's
+    // single pour, bit for bit; this rebuilds it from today's specimens instead.
+    if (o.current_preparation) spec.run.preparation = o.spec.run.preparation;
     spec.run.cache_dir = o.spec.run.cache_dir;
     spec.run.threads = o.spec.run.threads;
   } else {
@@ -79,6 +83,9 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--balance-resolution-g", lab.balance_resolution_g, "rounding of the sieve masses")->capture_default_str();
   cmd->add_option("--sieving-loss-max-percent", lab.sieving_loss_max_percent, "largest share of the mass lost in sieving")->capture_default_str();
   cmd->add_option("--mass-spread-g", lab.mass_spread_g, "specimen masses are nominal +- this")->capture_default_str();
+  add_preparation_options(*cmd, o->spec.run.preparation);
+  cmd->add_flag("--current-preparation", o->current_preparation,
+                "with --regenerate: prepare the specimens as the options above say (default: this build's), not as the provenance records");
   add_threads_option(*cmd, o->spec.run.threads, "OpenMP threads (default: all)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");

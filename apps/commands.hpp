@@ -18,5 +18,6 @@ void add_runs_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_scatter_command(CLI::App& app);
+void add_prepare_command(CLI::App& app);
 
 }  // namespace ugm::apps

@@ -74,6 +74,27 @@ void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& 
       ->check(number_in(max_head_speed_mm_per_s, "a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s", "MM_PER_S"));
 }
 
+void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
+  cmd.add_option("--layers", preparation.layers, "specimen filled in this many layers, each deposited and settled")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  cmd.add_option("--levelling-plate-N", preparation.levelling_plate_N,
+                 "weight of the plate resting on the top while it settles (its underside: the porosity surface); 0: none")
+      ->check(CLI::Range(0.0, 1e4))
+      ->capture_default_str();
+  cmd.add_option_function<double>(
+         "--bedding-load-kN", [&preparation](double v) { preparation.bedding_load_N = 1e3 * v; },
+         "with the plate: press it down with this load until the packing rests, then lift it (the porosity surface is under this load)")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--fixed-deposition-friction", preparation.fixed_deposition_friction,
+                 "deposit once with this mu_dep instead of tuning it to the target porosity; 0: tuned")
+      ->check(CLI::Range(0.0, 0.7));
+  cmd.add_option_function<double>(
+         "--handover-rms-speed-mm-per-s", [&preparation](double v) { preparation.handover_rms_speed_m_per_s = v / 1e3; },
+         "settle the packing until its RMS speed is below this before the head comes; 0: fixed relaxations only")
+      ->check(CLI::Range(0.0, 100.0));
+}
+
 CLI::Validator positive_number() { return number_in(HUGE_VAL, "a number > 0", "NUMBER > 0"); }
 
 void check_run_options(const RunOptions& options) {

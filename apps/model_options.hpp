@@ -22,6 +22,8 @@ void add_model_parameter_options(CLI::App& command, ModelParameters& parameters)
 void add_threads_option(CLI::App& command, int& threads, const std::string& description);
 
 // --speed-mm-per-s: a finite head speed in (0, max_head_speed_mm_per_s]; nan, 0 and 1e6 refused.
+// --layers, --levelling-plate-N, --handover-rms-speed-mm-per-s: how the specimen is built.
+void add_preparation_options(CLI::App& command, PreparationSpec& preparation);
 void add_speed_option(CLI::App& command, double& speed_mm_per_s, const std::string& description);
 
 // A CLI11 check for a finite number > 0 whose message is short: CLI::PositiveNumber prints its

@@ -14,5 +14,6 @@ add_library(ugm_calib
   paper_procedure.cpp
   validation.cpp
   seed_scatter.cpp
+  curve_scatter.cpp
   paper_findings.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

@@ -63,7 +63,7 @@ double inertial_number_at_first_fracture(const RunResult& run) {
 }
 
 Packing packing_of_run(const Experiment& experiment, const RunResult& run, const std::filesystem::path& cache_dir) {
-  return obtain_packing(specimen_for(experiment, run.parameters, run.options.packing_seed), cache_dir).packing;
+  return obtain_packing(specimen_for(experiment, run.parameters, run.options.packing_seed, run.options.preparation), cache_dir).packing;
 }
 
 std::vector<BreakagePoint> breakage_history(const Experiment& experiment, const RunResult& run, const Packing& packing) {

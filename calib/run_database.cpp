@@ -1,5 +1,7 @@
 #include "calib/run_database.hpp"
 
+#include "core/packing_store.hpp"
+
 #include <chrono>
 #include <random>
 #include <thread>
@@ -12,6 +14,7 @@
 
 #include "core/build_version.hpp"
 #include "core/content_hash.hpp"
+#include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
 
@@ -226,7 +229,8 @@ std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& 
       {"speed_mm_per_s", o.speed_mm_per_s ? nlohmann::ordered_json(*o.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", o.time_step_safety},
       {"record_every_mm", o.record_every_mm},
-      {"specimen_mass_g", e.mass_g}};
+      {"specimen_mass_g", e.mass_g},
+      {"preparation", preparation_json(o.preparation)}};
   Statement s = db_.prepare(std::string(
       "INSERT INTO runs (simulation_key, experiment_id, experiment_files_sha256, weakening, fragments, parameters_json, "
       "E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, packing_seed, strength_seed, options_json, physics_version, code_version, "
@@ -316,9 +320,15 @@ RunResult RunDatabase::load_result(std::int64_t id) {
   if (options["speed_mm_per_s"].is_number()) r.options.speed_mm_per_s = options["speed_mm_per_s"].get<double>();
   r.options.time_step_safety = options["time_step_safety"].get<double>();
   r.options.record_every_mm = options["record_every_mm"].get<double>();
+  // Runs recorded before the preparation was were made from packing-v2's single pour.
+  r.options.preparation = options.contains("preparation")
+                              ? preparation_from_json(options["preparation"], "run " + std::to_string(id) + " options_json.preparation")
+                              : PreparationSpec::legacy();
   r.threads = static_cast<int>(row.integer(7));
   r.n_particles = s["n_particles"].get<std::size_t>();
   r.porosity = s["porosity"].get<double>();
+  r.porosity_at_preload = s.value("porosity_at_preload", static_cast<double>(NAN));  // not recorded before issue 14
+  r.compression.head_contacts_at_preload = s.value("head_contacts_at_preload", -1);
   r.deposition_friction = s["deposition_friction"].get<double>();
   r.packing_from_cache = s["packing_from_cache"].get<bool>();
   r.packing_wall_s = s["packing_wall_s"].get<double>();

@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
+#include "calib/curve_scatter.hpp"
 #include "calib/measured_band.hpp"
+#include "core/packing_descriptors.hpp"
+#include "core/packing_store.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
@@ -18,6 +23,74 @@ nlohmann::ordered_json spread_json(const std::vector<double>& v) {
   const BgSpread b = bg_spread(v);  // mean, sample sd, min, max of any quantity
   return {{"mean", b.mean_percent}, {"sd", b.stddev_percent}, {"min", b.min_percent}, {"max", b.max_percent},
           {"range", b.max_percent - b.min_percent}, {"count", b.count}};
+}
+
+LoadingCurve loading_curve(const RunResult& run) {
+  LoadingCurve c;
+  for (const CurvePoint& p : run.compression.curve) {
+    if (p.unloading) break;
+    c.compression_m.push_back(p.compression_m), c.force_N.push_back(p.force_N);
+  }
+  return c;
+}
+
+nlohmann::ordered_json deviation_json(const std::vector<LoadingCurve>& curves, double pmax_N) {
+  const auto d = deviation_over_triples(curves, pmax_N);
+  if (!d) return nullptr;
+  return {{"median_percent", 100.0 * d->median}, {"min_percent", 100.0 * d->min}, {"max_percent", 100.0 * d->max}, {"triples", d->triples}};
+}
+
+// Pearson correlation; none when either side does not vary.
+nlohmann::ordered_json correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::size_t n = a.size();
+  if (n < 3 || b.size() != n) return nullptr;
+  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / double(n), mb = std::accumulate(b.begin(), b.end(), 0.0) / double(n);
+  double sab = 0.0, saa = 0.0, sbb = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+  if (!(saa > 0.0 && sbb > 0.0) || !std::isfinite(sab)) return nullptr;
+  return sab / std::sqrt(saa * sbb);
+}
+
+// Per seed, how its specimen was prepared and what it did, and how each descriptor goes with the
+// compression at Pmax and with Bg over the seeds.
+nlohmann::ordered_json preparation_anatomy(const Experiment& experiment, const std::vector<RunResult>& runs, const RunOptions& options) {
+  nlohmann::ordered_json seeds = nlohmann::ordered_json::array();
+  std::map<std::string, std::vector<double>> descriptor;
+  std::vector<double> compression, bg;
+  const char* names[] = {"porosity_to_surface", "porosity_at_preload", "top_protrusion_mm", "coordination_number",
+                         "handover_rms_speed_mm_per_s", "deposition_friction", "head_contacts_at_preload", "fractures_below_20pct_pmax"};
+  for (const RunResult& r : runs) {
+    const Packing packing =
+        obtain_packing(specimen_for(experiment, r.parameters, r.options.packing_seed, r.options.preparation), options.cache_dir).packing;
+    const PackingDescriptors d = describe_packing(packing);
+    // Fractures before the load reaches 20 % of Pmax: the early load drops near the head.
+    int early = 0;
+    for (const CurvePoint& c : r.compression.curve) {
+      if (c.unloading || c.force_N >= deviation_from_force_fraction * units::kN_to_N(experiment.pmax_kN)) break;
+      early = c.fractured;
+    }
+    const int contacts = r.compression.head_contacts_at_preload;
+    const double values[] = {r.porosity, r.porosity_at_preload, units::m_to_mm(d.top_protrusion_m), d.coordination_number,
+                             units::m_to_mm(packing.handover_rms_speed_m_per_s), r.deposition_friction,
+                             contacts >= 0 ? double(contacts) : NAN, double(early)};
+    nlohmann::ordered_json row = {{"packing_seed", r.options.packing_seed}, {"strength_seed", r.options.strength_seed}};
+    for (std::size_t k = 0; k < std::size(names); ++k) {
+      row[names[k]] = std::isfinite(values[k]) ? nlohmann::ordered_json(values[k]) : nlohmann::ordered_json(nullptr);
+      descriptor[names[k]].push_back(values[k]);
+    }
+    row["compression_at_pmax_mm"] = units::m_to_mm(r.compression.compression_at_peak_m);
+    row["bg_percent"] = r.bg_percent;
+    compression.push_back(units::m_to_mm(r.compression.compression_at_peak_m)), bg.push_back(r.bg_percent);
+    seeds.push_back(row);
+  }
+  nlohmann::ordered_json correlations = nlohmann::ordered_json::object();
+  for (const char* name : names) {
+    const std::vector<double>& v = descriptor[name];
+    const bool known = std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    correlations[name] = {{"with_compression_at_pmax", known ? correlation(v, compression) : nlohmann::ordered_json(nullptr)},
+                          {"with_bg", known ? correlation(v, bg) : nlohmann::ordered_json(nullptr)}};
+  }
+  return {{"seeds", seeds}, {"correlations", correlations}};
 }
 
 std::vector<double> loading_force_at(const std::vector<RunResult>& runs, double compression_m) {
@@ -87,12 +160,20 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
     nlohmann::ordered_json forces = nlohmann::ordered_json::array();
     for (double u : reference_mm)
       forces.push_back({{"compression_mm", u}, {"force_kN", spread_json(loading_force_at(runs.runs, units::mm_to_m(u)))}});
-    rows.push_back({{"m", m}, {"bg_percent", spread_json(bg)}, {"bg_values_percent", bg}, {"force_at_reference", forces}, {"run_ids", runs.run_ids}});
+    std::vector<LoadingCurve> curves;
+    for (const RunResult& r : runs.runs) curves.push_back(loading_curve(r));
+    rows.push_back({{"m", m}, {"bg_percent", spread_json(bg)}, {"bg_values_percent", bg}, {"force_at_reference", forces},
+                    {"curve_deviation_from_mean", deviation_json(curves, units::kN_to_N(experiment.pmax_kN))}, {"run_ids", runs.run_ids}});
+    if (out.anatomy.is_null()) out.anatomy = preparation_anatomy(experiment, runs.runs, spec.run);
+    if (out.curves.empty()) out.curves = curves;
   }
   // The measured repetitions' spread beside it.
   std::vector<double> meas_bg;
   for (const Repetition& r : experiment.repetitions)
     if (r.bg_percent) meas_bg.push_back(*r.bg_percent);
+  std::vector<LoadingCurve> measured_curves;
+  for (const Repetition& r : experiment.repetitions)
+    if (r.has_curve()) measured_curves.push_back(loading_curve_of(r));
   nlohmann::ordered_json meas_forces = nlohmann::ordered_json::array();
   for (double u : reference_mm) {
     std::vector<double> f;
@@ -113,7 +194,11 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
               {"vary", spec.vary},
               {"seed_pairs", nlohmann::ordered_json::array()},
               {"by_m", rows},
-              {"measured", {{"bg_percent", spread_json(meas_bg)}, {"force_at_reference", meas_forces}}},
+              {"measured", {{"bg_percent", spread_json(meas_bg)}, {"force_at_reference", meas_forces},
+                            {"curve_deviation_from_mean", deviation_json(measured_curves, units::kN_to_N(experiment.pmax_kN))}}},
+              {"curve_deviation_definition", curve_deviation_definition},
+              {"preparation", preparation_json(spec.run.preparation)},
+              {"anatomy", out.anatomy},
               {"runs_simulated", out.simulated},
               {"runs_reused", out.reused}};
   for (const SeedPair& s : pairs) out.json["seed_pairs"].push_back({s.packing, s.strength});

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/calibration.hpp"
+#include "calib/curve_scatter.hpp"
 
 namespace ugm {
 
@@ -27,6 +28,8 @@ std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds);
 
 struct ScatterStudy {
   nlohmann::ordered_json json;
+  nlohmann::ordered_json anatomy;           // per seed: the preparation descriptors (first m)
+  std::vector<LoadingCurve> curves;         // loading paths of the first m, per seed
   int simulated = 0, reused = 0;
   std::vector<std::int64_t> run_ids;
 };

@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
+#include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/number_text.hpp"
 #include "core/seeded_random.hpp"
@@ -234,6 +235,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
   nlohmann::ordered_json run_json = {{"time_step_safety", spec.run.time_step_safety},
                                      {"speed_mm_per_s", spec.run.speed_mm_per_s ? nlohmann::ordered_json(*spec.run.speed_mm_per_s)
                                                                                 : nlohmann::ordered_json(nullptr)}};
+  if (!spec.run.preparation.is_legacy()) run_json["preparation"] = preparation_json(spec.run.preparation);
   dataset["provenance"] = {{"kind", "synthetic"},
                            {"source", describe(spec)},
                            {"generator",
@@ -243,7 +245,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
                              // what the data depend on: a dataset made under another physics or
                              // packing generator does not regenerate bit for bit
                              {"physics_version", physics_version},
-                             {"packing_version", packing_generator_version},
+                             {"packing_version", generator_version_of(spec.run.preparation)},
                              {"parameters", spec.parameters.to_json()},
                              {"run", run_json},
                              {"lab", lab.to_json()},
@@ -282,6 +284,9 @@ SynthSpec synth_spec_from_provenance(const Experiment& dataset) {
   const nlohmann::json run = g.value("run", nlohmann::json::object());
   if (run.contains("time_step_safety")) spec.run.time_step_safety = run["time_step_safety"].get<double>();
   if (run.contains("speed_mm_per_s") && run["speed_mm_per_s"].is_number()) spec.run.speed_mm_per_s = run["speed_mm_per_s"].get<double>();
+  // Datasets made before the preparation was recorded were made by the single pour of packing-v2.
+  spec.run.preparation = run.contains("preparation") ? preparation_from_json(run["preparation"], where + ".run.preparation'")
+                                                     : PreparationSpec::legacy();
   const nlohmann::json reps = g.value("repetitions", nlohmann::json::array());
   for (std::size_t k = 0; k < reps.size(); ++k) {
     const std::string field = where + ".repetitions[" + std::to_string(k) + "]'";

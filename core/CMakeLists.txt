@@ -20,6 +20,7 @@ add_library(ugm_core
   dem_system.cpp
   time_step.cpp
   porosity.cpp
+  packing_descriptors.cpp
   specimen.cpp
   input_file.cpp
   curve_csv.cpp

@@ -117,6 +117,7 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
     if (!preloaded && force >= spec.preload_N) {
       preloaded = true;
       out.preload_head_z_m = mould.head_z_m;
+      out.head_contacts_at_preload = system.wall_forces().head_contacts;
       if (!spec.fixed_speed_m_per_s) {  // the seating boost ends here, at once
         speed = std::min(speed, controlled_speed(std::max(sigma_mean, sigma_floor), height, spec.preload_N));
         mould.head_velocity_m_per_s = -speed;

@@ -59,6 +59,7 @@ struct CompressionOutcome {
   double critical_time_step_s = 0.0;
   std::uint64_t steps = 0;
   double preload_head_z_m = 0.0;  // = specimen height at the preload: the plate is at z = 0
+  int head_contacts_at_preload = 0;  // spheres touching the head then: how flat the top met it
 };
 
 // Thrown when a run goes unstable: the message names the step, the particle and the likely cause.

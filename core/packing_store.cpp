@@ -1,5 +1,6 @@
 #include "core/packing_store.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -74,7 +75,7 @@ nlohmann::json specimen_spec_json(const SpecimenSpec& spec) {
     }
     sizes = {{"kind", "gradation"}, {"samples", table}};
   }
-  return {{"generator", packing_generator_version},
+  nlohmann::json j = {{"generator", generator_version_of(spec.preparation)},
           {"sizes", sizes},
           {"solid_mass_kg", spec.solid_mass_kg},
           {"density_kg_m3", spec.density_kg_m3},
@@ -86,6 +87,36 @@ nlohmann::json specimen_spec_json(const SpecimenSpec& spec) {
           {"friction", spec.friction},
           {"wall_friction", spec.wall_friction},
           {"poisson_ratio", spec.poisson_ratio}};
+  // A packing-v2 spec keeps the key it had, so its cached packings stay valid.
+  if (!spec.preparation.is_legacy()) j["preparation"] = preparation_json(spec.preparation);
+  return j;
+}
+
+nlohmann::ordered_json preparation_json(const PreparationSpec& p) {
+  nlohmann::ordered_json j = {{"layers", p.layers},
+          {"levelling_plate_N", p.levelling_plate_N},
+          {"bedding_load_N", p.bedding_load_N},
+          {"handover_rms_speed_m_per_s", p.handover_rms_speed_m_per_s}};
+  if (p.fixed_deposition_friction > 0.0) j["fixed_deposition_friction"] = p.fixed_deposition_friction;
+  return j;
+}
+
+PreparationSpec preparation_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object");
+  PreparationSpec p;
+  for (const auto& [key, value] : j.items()) {
+    if (!value.is_number()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a number");
+    if (key == "layers" && value.is_number_integer()) p.layers = value.get<int>();
+    else if (key == "levelling_plate_N") p.levelling_plate_N = value.get<double>();
+    else if (key == "bedding_load_N") p.bedding_load_N = value.get<double>();
+    else if (key == "fixed_deposition_friction") p.fixed_deposition_friction = value.get<double>();
+    else if (key == "handover_rms_speed_m_per_s") p.handover_rms_speed_m_per_s = value.get<double>();
+    else
+      throw std::invalid_argument(where + ": unknown or mistyped preparation field '" + key +
+                                  "'; expected layers (an integer), levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction");
+  }
+  p.validate();
+  return p;
 }
 
 std::string packing_key(const SpecimenSpec& spec) { return sha256_hex(specimen_spec_json(spec).dump()).substr(0, 24); }
@@ -106,6 +137,7 @@ Packing load_stored(const std::filesystem::path& csv, const std::filesystem::pat
   packing.steps = m.at("steps");
   packing.wall_s = m.at("wall_s");
   packing.generator_version = m.at("generator");
+  packing.handover_rms_speed_m_per_s = m.value("handover_rms_speed_m_per_s", static_cast<double>(NAN));  // packing-v2 did not record it
   return packing;
 }
 
@@ -129,6 +161,7 @@ CachedPacking obtain_packing(const SpecimenSpec& spec, const std::filesystem::pa
                             {"attempts", made.attempts},
                             {"steps", made.steps},
                             {"wall_s", made.wall_s},
+                            {"handover_rms_speed_m_per_s", made.handover_rms_speed_m_per_s},
                             {"n_particles", made.radius_m.size()},
                             {"spec", specimen_spec_json(spec)}};
   // Metadata last: a packing without it is not in the cache, so an interrupted write is redone.

@@ -23,6 +23,10 @@ void write_packing_csv(const std::filesystem::path& file, const Packing& packing
 Packing read_packing_csv(const std::filesystem::path& file);
 
 nlohmann::json specimen_spec_json(const SpecimenSpec& spec);
+// The preparation as stored in packing keys and run records; absent in a record means legacy().
+nlohmann::ordered_json preparation_json(const PreparationSpec& preparation);
+// The inverse; refuses unknown keys and wrong types naming `where`. Validated.
+PreparationSpec preparation_from_json(const nlohmann::json& j, const std::string& where);
 std::string packing_key(const SpecimenSpec& spec);
 
 struct CachedPacking {

@@ -51,13 +51,15 @@ double sphere_volume_inside_cylinder(double sphere_radius, double centre_distanc
   return 2.0 * half;
 }
 
-PorosityMeasurement measure_porosity(const Particles& p, double mould_radius_m, double radius_fraction) {
+PorosityMeasurement measure_porosity(const Particles& p, double mould_radius_m, double radius_fraction, std::optional<double> top_m) {
   const double region_radius = radius_fraction * mould_radius_m;
   double top = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  if (top_m) top = *top_m;
   double solid = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    // The plate and the top bound every sphere already (z - r >= ~0, z + r <= top).
+    // The plate and the top bound every sphere already (z - r >= ~0, z + r <= top, up to the
+    // overlap with the surface given).
     solid += sphere_volume_inside_cylinder(p.radius[i], std::hypot(p.x[i], p.y[i]), region_radius);
   }
   const double region = M_PI * region_radius * region_radius * top;

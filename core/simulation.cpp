@@ -12,6 +12,7 @@
 #include "core/content_hash.hpp"
 #include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
+#include "core/porosity.hpp"
 #include "core/seeded_random.hpp"
 #include "core/sieve_analysis.hpp"
 #include "core/units.hpp"
@@ -49,6 +50,7 @@ void RunOptions::validate() const {
                  "a fraction of the critical time step in (0, 1]");
   require_option(record_every_mm > 0.0 && record_every_mm <= 10.0, "record_every_mm", record_every_mm, "a spacing in (0, 10] mm");
   require_option(threads >= 0, "--threads", threads, "at least 1 thread (0: OpenMP's default)");
+  preparation.validate();
 }
 
 nlohmann::ordered_json ModelParameters::to_json() const {
@@ -92,7 +94,7 @@ ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::s
 std::string simulation_key(const Experiment& e, const ModelParameters& parameters, const RunOptions& options) {
   nlohmann::ordered_json j = {
       {"physics_version", physics_version},
-      {"packing", packing_key(specimen_for(e, parameters, options.packing_seed))},
+      {"packing", packing_key(specimen_for(e, parameters, options.packing_seed, options.preparation))},
       {"preload_kN", e.preload_kN},
       {"pmax_kN", e.pmax_kN},
       {"sieves_mm", e.sieves_mm},
@@ -104,8 +106,12 @@ std::string simulation_key(const Experiment& e, const ModelParameters& parameter
   return sha256_hex(j.dump());
 }
 
-SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters, std::uint64_t packing_seed) {
-  SpecimenSpec spec{EqualSpheres{units::mm_to_m(e.dem.diameter_mm)}, units::g_to_kg(e.mass_g)};
+SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters, std::uint64_t packing_seed,
+                          const PreparationSpec& preparation) {
+  SpecimenSpec spec;
+  spec.sizes = EqualSpheres{units::mm_to_m(e.dem.diameter_mm)};
+  spec.solid_mass_kg = units::g_to_kg(e.mass_g);
+  spec.preparation = preparation;
   if (e.dem.kind == DemRepresentation::Kind::gradation) {
     std::vector<double> sieves_m, passing;
     for (double s : e.gradation_sieves_mm) sieves_m.push_back(units::mm_to_m(s));
@@ -133,7 +139,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   result.options = options;
   result.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
-  const SpecimenSpec spec = specimen_for(experiment, parameters, options.packing_seed);
+  const SpecimenSpec spec = specimen_for(experiment, parameters, options.packing_seed, options.preparation);
   const CachedPacking cached = obtain_packing(spec, options.cache_dir, hooks.message);
   const Packing& packing = cached.packing;
   result.n_particles = packing.radius_m.size();
@@ -149,6 +155,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
     particles.add(packing.x_m[i], packing.y_m[i], packing.z_m[i], r, spec.density_kg_m3 * 4.0 / 3.0 * M_PI * r * r * r,
                   modulus);
   }
+  const double solid_within_region_m3 = measure_porosity(particles, spec.mould_radius_m, 0.9).solid_volume_m3;
   MaterialParameters material;
   material.poisson_ratio = parameters.nu;
   material.friction = parameters.mu;
@@ -178,6 +185,11 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   result.compression = run_compression(system, loading, hooks.snapshot, hooks.progress);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.particle_steps_per_s = double(result.n_particles) * double(result.compression.steps) / result.wall_s;
+  // The plate is at z = 0, so the head at the preload is the specimen's height as a laboratory
+  // measures it; the solid volume within 0.9 R is that of the packing (nothing has broken yet).
+  const double region_radius = 0.9 * spec.mould_radius_m;
+  result.porosity_at_preload =
+      1.0 - solid_within_region_m3 / (M_PI * region_radius * region_radius * result.compression.preload_head_z_m);
 
   const double preload_z = result.compression.preload_head_z_m;
   for (const FractureEvent& f : system.fractures())
@@ -210,6 +222,8 @@ nlohmann::ordered_json RunResult::summary_json() const {
   j["strength_seed"] = options.strength_seed;
   j["n_particles"] = n_particles;
   j["porosity"] = porosity;
+  j["porosity_at_preload"] = porosity_at_preload;
+  j["head_contacts_at_preload"] = compression.head_contacts_at_preload;
   j["deposition_friction"] = deposition_friction;
   j["packing_from_cache"] = packing_from_cache;
   j["bg_percent"] = bg_percent;

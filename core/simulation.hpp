@@ -47,6 +47,7 @@ struct RunOptions {
   double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
   int threads = 0;                        // 0: OpenMP's default
+  PreparationSpec preparation;            // how the specimen is built (core/specimen.hpp)
 
   // Throws std::invalid_argument naming the option, its value and the range expected: a fixed
   // speed finite and in (0, max_head_speed_mm_per_s], time_step_safety in (0, 1], record_every_mm
@@ -77,7 +78,8 @@ struct RunResult {
   ModelParameters parameters;
   RunOptions options;
   std::size_t n_particles = 0;
-  double porosity = 0.0;
+  double porosity = 0.0;                  // of the packing, to its top surface (core/specimen.hpp)
+  double porosity_at_preload = 0.0;       // within 0.9 R, to the head at the preload: the laboratory's measure
   double deposition_friction = 0.0;
   bool packing_from_cache = false;
   double packing_wall_s = 0.0;
@@ -100,7 +102,8 @@ struct RunResult {
 // Equal keys give bit-identical results; the run database reuses runs by it.
 std::string simulation_key(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options);
 
-SpecimenSpec specimen_for(const Experiment& experiment, const ModelParameters& parameters, std::uint64_t packing_seed);
+SpecimenSpec specimen_for(const Experiment& experiment, const ModelParameters& parameters, std::uint64_t packing_seed,
+                          const PreparationSpec& preparation = {});
 
 // Hooks for the command line; both optional.
 struct SimulationHooks {

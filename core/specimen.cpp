@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "core/number_distribution.hpp"
+#include "core/number_text.hpp"
 #include "core/porosity.hpp"
 #include "core/seeded_random.hpp"
 #include "core/time_step.hpp"
@@ -29,6 +32,10 @@ struct DepositionResponse {
 };
 constexpr DepositionResponse equal_spheres_response{0.265, 0.4884, 0.17};
 constexpr DepositionResponse graded_response{0.408, 0.4402, 0.27};
+// packing-v3 (4 layers, 20 N plate, porosity to the plate): equal spheres 0.490 at 0.505 (mean of
+// 16 seeds), slope 0.21; graded: the v2 slope, shifted as the equal spheres were (a first guess).
+constexpr DepositionResponse layered_equal_spheres_response{0.505, 0.490, 0.21};
+constexpr DepositionResponse layered_graded_response{0.55, 0.4402, 0.27};
 constexpr double settled_speed_m_per_s = 1e-3;   // RMS speed below this: at rest
 constexpr double insertion_gap_m = 0.2e-3;       // clearance between spheres and to walls at insertion
 constexpr double insertion_solid_fraction = 0.35;
@@ -36,10 +43,17 @@ constexpr double max_deposition_time_s = 3.0;
 constexpr double deposition_friction_max = 0.7;
 // Each stiffening stage only has to take up the overlaps of the softer one: a few thousand steps.
 constexpr std::uint64_t stiffening_step_limit = 2500;
+// The hand-over settle: a limit that a packing meeting no criterion still ends in (about 0.9 s
+// of the real law for 13 mm spheres).
+constexpr double handover_time_limit_s = 1.0;
+constexpr std::uint64_t plateau_window_steps = 5000;
+constexpr int bedding_ramp_steps = 2000;
+constexpr std::uint64_t bedding_hold_step_limit = 20000;
+constexpr std::uint64_t handover_step_limit = 200000;
 
 double sphere_volume(double d) { return M_PI / 6.0 * d * d * d; }
 
-// Random sequential addition, largest first, uniformly in a column over the plate.
+// Random sequential addition, largest first, uniformly in a column over z = 0.
 void insert_column(const std::vector<double>& diameters, double mould_radius, SeededRandom& random,
                    std::vector<double>& x, std::vector<double>& y, std::vector<double>& z) {
   const std::size_t n = diameters.size();
@@ -104,16 +118,25 @@ double rms_speed(const Particles& p) {
   return std::sqrt(v2 / static_cast<double>(p.size()));
 }
 
+using StepHook = std::function<void(DemSystem&, double dt)>;
+
 // Runs until every particle is at rest (after a minimum time), or the time limit.
+// With `until_plateau`, it also stops once the RMS speed falls by less than 5 % over 5000 steps: a
+// packing can keep a few rattlers moving (dense specimens: about 3 cm/s RMS, set by a few of the
+// 15 000 spheres), and waiting for them would cost minutes and change nothing the head meets.
 std::uint64_t relax(DemSystem& system, const MaterialParameters& material, double minimum_time_s, double limit_s,
-                    const ProgressSink& progress, std::uint64_t step_limit = 1000000) {
+                    const ProgressSink& progress, std::uint64_t step_limit = 1000000,
+                    double settled_speed = settled_speed_m_per_s, const StepHook& after_step = {}, bool until_plateau = false) {
   const double dt = stable_time_step(system.particles(), material, 0.35, system.law_scale()).time_step_s;
   const double start = system.time_s();
   const auto wall_start = std::chrono::steady_clock::now();
   std::uint64_t steps = 0;
-  double speed = INFINITY;
+  double speed = INFINITY, speed_a_window_ago = INFINITY;
   while (system.time_s() - start < limit_s && steps < step_limit) {
-    for (int k = 0; k < 100; ++k, ++steps) system.step(dt);
+    for (int k = 0; k < 100; ++k, ++steps) {
+      system.step(dt);
+      if (after_step) after_step(system, dt);
+    }
     speed = rms_speed(system.particles());
     if (progress && steps % 5000 == 0) {
       char line[160];
@@ -121,7 +144,11 @@ std::uint64_t relax(DemSystem& system, const MaterialParameters& material, doubl
                     static_cast<unsigned long long>(system.neighbour_rebuilds()));
       progress(line);
     }
-    if (system.time_s() - start >= minimum_time_s && speed < settled_speed_m_per_s) break;
+    if (system.time_s() - start >= minimum_time_s && speed < settled_speed) break;
+    if (until_plateau && steps % plateau_window_steps == 0) {
+      if (speed > 0.95 * speed_a_window_ago) break;
+      speed_a_window_ago = speed;
+    }
   }
   if (progress) {
     char line[200];
@@ -133,14 +160,96 @@ std::uint64_t relax(DemSystem& system, const MaterialParameters& material, doubl
   return steps;
 }
 
-Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, const std::vector<double>& x0,
-                const std::vector<double>& y0, const std::vector<double>& z0, double deposition_friction,
-                const ProgressSink& progress) {
-  Particles particles;
-  for (std::size_t i = 0; i < diameters.size(); ++i) {
-    const double r = diameters[i] / 2.0;
-    particles.add(x0[i], y0[i], z0[i], r, spec.density_kg_m3 * sphere_volume(diameters[i]), spec.reference_modulus_Pa);
+// A plate resting on the top under its own weight: a rigid body moving in z, integrated by the same
+// leapfrog with the same local damping as a particle (so it is as stable as they are at any
+// stiffness), its mass that of its weight. Decision (issue 14): this is how the top is levelled, as
+// a laboratory levels a loose fill under a light cover plate; the plate's underside at rest is the
+// surface the porosity is measured to, which is where the head meets the specimen at the preload.
+// While the specimen is bedded in, the same plate is pressed down by a larger load.
+struct RestingPlate {
+  double weight_N;
+  double load_N = weight_N;      // its weight, or the bedding load
+  double velocity_m_per_s = 0.0;
+  void after_step(DemSystem& system, double dt, double gravity, double damping) {
+    const double force = system.wall_forces().head_N - load_N;  // upwards
+    const double sign = velocity_m_per_s > 0.0 ? 1.0 : velocity_m_per_s < 0.0 ? -1.0 : 0.0;
+    velocity_m_per_s += dt * (force - damping * std::abs(force) * sign) * gravity / weight_N;
+    system.mould().head_velocity_m_per_s = velocity_m_per_s;
   }
+};
+
+double highest_top(const Particles& p) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  return top;
+}
+
+// Insertion positions of each layer, relative to the layer's base (z = 0 at the top of the layer
+// below): a function of the spec and packing seed alone, drawn once for every deposition tried.
+struct LayerColumns {
+  std::vector<int> layer_of;           // per particle
+  std::vector<double> x, y, z;         // per particle, relative to its layer's base
+};
+
+LayerColumns layer_columns(const std::vector<double>& diameters, int layers, double mould_radius, SeededRandom& placement) {
+  LayerColumns c;
+  const std::size_t n = diameters.size();
+  c.layer_of.assign(n, 0);
+  c.x.assign(n, 0.0), c.y.assign(n, 0.0), c.z.assign(n, 0.0);
+  if (layers == 1) {
+    insert_column(diameters, mould_radius, placement, c.x, c.y, c.z);
+    return c;
+  }
+  // Equal mass and gradation per layer: the sizes, largest first, dealt out to the layers in turn.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return diameters[a] > diameters[b]; });
+  for (std::size_t k = 0; k < n; ++k) c.layer_of[order[k]] = static_cast<int>(k % static_cast<std::size_t>(layers));
+  for (int layer = 0; layer < layers; ++layer) {
+    std::vector<std::size_t> members;
+    std::vector<double> d;
+    for (std::size_t i = 0; i < n; ++i)
+      if (c.layer_of[i] == layer) members.push_back(i), d.push_back(diameters[i]);
+    if (members.empty()) continue;
+    std::vector<double> lx, ly, lz;
+    insert_column(d, mould_radius, placement, lx, ly, lz);
+    for (std::size_t k = 0; k < members.size(); ++k) c.x[members[k]] = lx[k], c.y[members[k]] = ly[k], c.z[members[k]] = lz[k];
+  }
+  return c;
+}
+
+// A deposition tried, with the state it ended in, so that the one chosen can be settled further
+// without depositing it again.
+struct Deposition {
+  std::unique_ptr<DemSystem> system;
+  std::unique_ptr<RestingPlate> plate;  // none without a levelling plate
+  std::optional<double> bedded_surface_m;  // the plate's underside under the bedding load
+  MaterialParameters material;
+  Packing packing;                      // as measured at the end of deposit()
+};
+
+StepHook plate_hook_of(const Deposition& d) {
+  if (!d.plate) return {};
+  RestingPlate* plate = d.plate.get();
+  const double gravity = d.material.gravity_m_per_s2;
+  return [plate, gravity](DemSystem& s, double dt) { plate->after_step(s, dt, gravity, s.material().local_damping); };
+}
+
+// Positions, porosity to the top surface and hand-over speed of the state a deposition is in.
+void measure_into(const Deposition& d, const SpecimenSpec& spec, Packing& packing) {
+  const Particles& p = d.system->particles();
+  packing.x_m = p.x, packing.y_m = p.y, packing.z_m = p.z, packing.radius_m = p.radius;
+  const std::optional<double> surface =
+      d.bedded_surface_m ? d.bedded_surface_m : d.plate ? std::optional<double>(d.system->mould().head_z_m) : std::nullopt;
+  const PorosityMeasurement porosity = measure_porosity(p, spec.mould_radius_m, 0.9, surface);
+  packing.porosity = porosity.porosity;
+  packing.top_m = porosity.top_m;
+  packing.handover_rms_speed_m_per_s = rms_speed(p);
+}
+
+Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, const LayerColumns& columns, double deposition_friction,
+                   const ProgressSink& progress) {
+  const PreparationSpec& prep = spec.preparation;
   MaterialParameters material;
   material.poisson_ratio = spec.poisson_ratio;
   material.friction = deposition_friction;
@@ -149,45 +258,121 @@ Packing deposit(const SpecimenSpec& spec, const std::vector<double>& diameters, 
   Mould mould{spec.mould_radius_m, 1e9, 0.0, false};
   const double d_min = *std::min_element(diameters.begin(), diameters.end());
   // A wide skin: falling particles would otherwise force a neighbour rebuild every few steps.
-  DemSystem system(std::move(particles), material, mould, std::max(1.5e-3, 0.5 * d_min));
-  system.set_law_scale(deposition_softening);
+  const double skin = std::max(1.5e-3, 0.5 * d_min);
+  const std::size_t n = diameters.size();
 
-  const double column_top = *std::max_element(z0.begin(), z0.end());
-  const double fall_time = std::sqrt(2.0 * column_top / material.gravity_m_per_s2);
-  std::uint64_t steps = relax(system, material, fall_time, max_deposition_time_s, progress);
+  // Layer by layer: a new system of the particles placed so far (in particle order, so the last one
+  // holds them all in order), the new layer inserted over the settled ones. The contact histories of
+  // the settled layers are forgotten at each insertion; they are softened deposition contacts.
+  std::vector<double> x(n, 0.0), y(n, 0.0), z(n, 0.0);
+  std::unique_ptr<DemSystem> system;
+  std::uint64_t steps = 0;
+  for (int layer = 0; layer < prep.layers; ++layer) {
+    double base = 0.0, column_top = 0.0;
+    if (system) base = highest_top(system->particles()) + insertion_gap_m;
+    Particles particles;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (columns.layer_of[i] > layer) continue;
+      if (columns.layer_of[i] == layer) {
+        x[i] = columns.x[i], y[i] = columns.y[i], z[i] = base + columns.z[i];
+        column_top = std::max(column_top, columns.z[i]);
+      }
+      particles.add(x[i], y[i], z[i], diameters[i] / 2.0, spec.density_kg_m3 * sphere_volume(diameters[i]), spec.reference_modulus_Pa);
+    }
+    system = std::make_unique<DemSystem>(std::move(particles), material, mould, skin);
+    system->set_law_scale(deposition_softening);
+    const double fall_time = std::sqrt(2.0 * column_top / material.gravity_m_per_s2);
+    if (progress && prep.layers > 1) progress("  layer " + std::to_string(layer + 1) + " of " + std::to_string(prep.layers));
+    steps += relax(*system, material, fall_time, max_deposition_time_s, progress);
+    const Particles& p = system->particles();
+    for (std::size_t k = 0, i = 0; i < n; ++i)
+      if (columns.layer_of[i] <= layer) x[i] = p.x[k], y[i] = p.y[k], z[i] = p.z[k], ++k;
+  }
+
+  Deposition d;
+  d.material = material;
+  if (prep.levelling_plate_N > 0.0) {
+    d.plate = std::make_unique<RestingPlate>(RestingPlate{prep.levelling_plate_N});
+    system->mould().head_present = true;
+    system->mould().head_z_m = highest_top(system->particles()) + insertion_gap_m;
+  }
+  const StepHook plate_hook = plate_hook_of(d);
+  if (d.plate) steps += relax(*system, material, 0.05, max_deposition_time_s, progress, 1000000, settled_speed_m_per_s, plate_hook);
   // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
   // full stiffness at once.
   // Each stage releases the energy of the softer stage's overlaps: settle it with the static
   // damping PFC uses (0.7).
-  system.set_local_damping(stiffening_damping);
+  system->set_local_damping(stiffening_damping);
   for (double scale : {1e-3, 1e-2, 1e-1, 1.0}) {
-    system.set_law_scale(scale);
-    steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
+    system->set_law_scale(scale);
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
+  }
+  if (d.plate && prep.bedding_load_N > 0.0) {
+    // Bedding in: the load rises to the bedding load over a few thousand steps, is held until the
+    // packing is at rest, and falls back to the plate's weight. The surface under it is where the
+    // head of the test will find the specimen at that load.
+    const double dt = stable_time_step(system->particles(), material, 0.35, 1.0).time_step_s;
+    for (int k = 1; k <= bedding_ramp_steps; ++k) {
+      d.plate->load_N = prep.levelling_plate_N + (prep.bedding_load_N - prep.levelling_plate_N) * k / bedding_ramp_steps;
+      system->step(dt);
+      plate_hook(*system, dt);
+    }
+    steps += bedding_ramp_steps;
+    steps += relax(*system, material, 0.0, 0.5, progress, bedding_hold_step_limit, settled_speed_m_per_s, plate_hook);
+    d.bedded_surface_m = system->mould().head_z_m;
+    d.plate->load_N = prep.levelling_plate_N;
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
   }
   material.friction = spec.friction;
   material.wall_friction = spec.wall_friction;
-  system.set_friction(spec.friction, spec.wall_friction);
-  steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
+  system->set_friction(spec.friction, spec.wall_friction);
+  steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
   // The loading starts from positions alone (as read back from the packing file), so the state
   // handed over must carry no history: forget it and let the contacts find their loading-curve
   // overlaps, twice, until what is left is below the reversible limit.
   for (int pass = 0; pass < 2; ++pass) {
-    system.forget_contact_histories();
-    steps += relax(system, material, 0.0, 0.5, progress, stiffening_step_limit);
+    system->forget_contact_histories();
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
   }
+  d.material = material;
+  d.system = std::move(system);
+  measure_into(d, spec, d.packing);
+  d.packing.deposition_friction = deposition_friction;
+  d.packing.steps = steps;
+  return d;
+}
 
-  const Particles& p = system.particles();
-  Packing packing;
-  packing.x_m = p.x, packing.y_m = p.y, packing.z_m = p.z, packing.radius_m = p.radius;
-  const PorosityMeasurement porosity = measure_porosity(p, spec.mould_radius_m);
-  packing.porosity = porosity.porosity;
-  packing.top_m = porosity.top_m;
-  packing.deposition_friction = deposition_friction;
-  packing.steps = steps;
-  return packing;
+// Settles the chosen deposition at the real law until its RMS speed is below the hand-over
+// criterion (only the one chosen: this is the slow part, at the real law's small time step), and
+// measures it again.
+void settle_for_handover(Deposition& d, const SpecimenSpec& spec, const ProgressSink& progress, Packing& packing) {
+  const double criterion = spec.preparation.handover_rms_speed_m_per_s;
+  if (!(criterion > 0.0)) return;
+  packing.steps +=
+      relax(*d.system, d.material, 0.0, handover_time_limit_s, progress, handover_step_limit, criterion, plate_hook_of(d), true);
+  measure_into(d, spec, packing);
 }
 
 }  // namespace
+
+const char* generator_version_of(const PreparationSpec& preparation) {
+  return preparation.is_legacy() ? packing_generator_version : layered_packing_generator_version;
+}
+
+void PreparationSpec::validate() const {
+  auto refuse = [](const std::string& field, double value, const std::string& expected) {
+    throw std::invalid_argument("specimen preparation: " + field + " " + number_text(value) + ": expected " + expected);
+  };
+  if (!(layers >= 1 && layers <= 50)) refuse("layers", layers, "1 to 50 layers");
+  if (!(levelling_plate_N >= 0.0 && levelling_plate_N <= 1e4)) refuse("levelling_plate_N", levelling_plate_N, "a plate weight in [0, 1e4] N");
+  if (!(bedding_load_N >= 0.0 && bedding_load_N <= 1e5)) refuse("bedding_load_N", bedding_load_N, "a load in [0, 1e5] N");
+  if (bedding_load_N > 0.0 && !(levelling_plate_N > 0.0))
+    refuse("bedding_load_N", bedding_load_N, "0 without a levelling plate (it is the plate that is pressed down)");
+  if (!(fixed_deposition_friction >= 0.0 && fixed_deposition_friction <= deposition_friction_max))
+    refuse("fixed_deposition_friction", fixed_deposition_friction, "0 (tuned) or a friction in (0, " + number_text(deposition_friction_max) + "]");
+  if (!(handover_rms_speed_m_per_s >= 0.0 && handover_rms_speed_m_per_s <= 0.1))
+    refuse("handover_rms_speed_m_per_s", handover_rms_speed_m_per_s, "an RMS speed in [0, 0.1] m/s");
+}
 
 std::vector<double> specimen_diameters(const SpecimenSpec& spec) {
   if (!(spec.solid_mass_kg > 0.0)) throw std::invalid_argument("specimen: mass must be positive");
@@ -204,14 +389,14 @@ std::vector<double> specimen_diameters(const SpecimenSpec& spec) {
 }
 
 Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) {
+  spec.preparation.validate();
   if (!(spec.target_porosity > 0.2 && spec.target_porosity < 0.8))
     throw std::invalid_argument("specimen: target porosity must lie in (0.2, 0.8), got " + std::to_string(spec.target_porosity));
   const auto start = std::chrono::steady_clock::now();
   const std::vector<double> diameters = specimen_diameters(spec);
   // The column is drawn from its own stream so the sizes do not depend on how insertion goes.
   SeededRandom placement(spec.packing_seed ^ 0x9E3779B97F4A7C15ULL);
-  std::vector<double> x0, y0, z0;
-  insert_column(diameters, spec.mould_radius_m, placement, x0, y0, z0);
+  const LayerColumns columns = layer_columns(diameters, spec.preparation.layers, spec.mould_radius_m, placement);
 
   auto say = [&](const Packing& p) {
     if (!progress) return;
@@ -224,8 +409,10 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
   // Porosity rises with mu_dep. Bracket the target, then interpolate (regula falsi, Illinois).
   std::uint64_t total_steps = 0;
   int attempts = 0;
+  Deposition latest, chosen;
   auto attempt = [&](double mu) {
-    Packing p = deposit(spec, diameters, x0, y0, z0, mu, progress);
+    latest = deposit(spec, diameters, columns, mu, progress);
+    Packing& p = latest.packing;
     total_steps += p.steps;
     p.attempts = ++attempts;
     say(p);
@@ -236,20 +423,23 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
   double best_error = INFINITY;
   auto consider = [&](const Packing& p) {
     const double error = std::abs(p.porosity - spec.target_porosity);
-    if (error < best_error) best_error = error, best = p;
+    if (error < best_error) best_error = error, best = p, chosen = std::move(latest);
     return error <= tolerance;
   };
 
   double lo_mu = 0.0, hi_mu = deposition_friction_max;
   double lo_phi = NAN, hi_phi = NAN;
-  const DepositionResponse response =
-      std::holds_alternative<EqualSpheres>(spec.sizes) ? equal_spheres_response : graded_response;
+  const bool equal = std::holds_alternative<EqualSpheres>(spec.sizes);
+  const DepositionResponse response = spec.preparation.is_legacy() ? (equal ? equal_spheres_response : graded_response)
+                                                                   : (equal ? layered_equal_spheres_response : layered_graded_response);
   const double porosity_per_friction = response.slope;
   // A function of the spec alone, so the packing is too (never a hint from another seed).
-  const double first = std::clamp(response.friction + (spec.target_porosity - response.porosity) / response.slope, 0.0,
-                                  deposition_friction_max);
+  const double fixed = spec.preparation.fixed_deposition_friction;
+  const double first = fixed > 0.0 ? fixed
+                                   : std::clamp(response.friction + (spec.target_porosity - response.porosity) / response.slope, 0.0,
+                                                deposition_friction_max);
   Packing p = attempt(first);
-  bool done = consider(p);
+  bool done = consider(p) || fixed > 0.0;  // a fixed mu_dep is one deposition, whatever porosity it gives
   if (!done) {
     if (p.porosity < spec.target_porosity) lo_mu = first, lo_phi = p.porosity;
     else hi_mu = first, hi_phi = p.porosity;
@@ -282,15 +472,23 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
       side = 1;
     }
   }
-  if (!done && progress) {
+  if (!done && progress && !(fixed > 0.0)) {
     char line[200];
     std::snprintf(line, sizeof line, "warning: target porosity %.4f not reached within %.4f; best %.4f at mu_dep %.4f",
                   spec.target_porosity, tolerance, best.porosity, best.deposition_friction);
     progress(line);
   }
+  best.steps = 0;
+  settle_for_handover(chosen, spec, progress, best);
+  if (progress && spec.preparation.handover_rms_speed_m_per_s > 0.0) {
+    char line[200];
+    std::snprintf(line, sizeof line, "hand-over: settled to rms speed %.3g m/s in %llu steps; porosity %.4f", best.handover_rms_speed_m_per_s,
+                  static_cast<unsigned long long>(best.steps), best.porosity);
+    progress(line);
+  }
   best.attempts = attempts;
-  best.steps = total_steps;
-  best.generator_version = packing_generator_version;
+  best.steps += total_steps;
+  best.generator_version = generator_version_of(spec.preparation);
   best.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return best;
 }

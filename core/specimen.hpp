@@ -25,6 +25,43 @@ struct EqualSpheres {
 };
 using SizeSource = std::variant<EqualSpheres, VolumeGradation>;
 
+// How the specimen is built (the factors of the specimen-scatter ablation, issue 14). The defaults
+// are packing-v2's single pour (`legacy()`); `laboratory()` is the laboratory-like preparation of
+// packing-v3 that the ablation chose (results/specimen-scatter.md): 4 layers, a 20 N levelling plate
+// (2.5 kPa over the 100 mm mould: a 2 kg cover plate), settled to 0.1 mm/s RMS before hand-over.
+// It becomes the default with the next physics version, once the shipped datasets are regenerated.
+struct PreparationSpec {
+  // The mould is filled in this many layers of equal mass and equal gradation (the sizes, largest
+  // first, are dealt out to the layers in turn), each inserted over the settled one below, deposited
+  // and settled before the next ("filled into the cylinder uniformly layer by layer").
+  int layers = 1;
+  // Weight of a plate resting on the last layer while it settles, stiffens and is handed over; its
+  // underside is the top surface the porosity is measured to (MODEL.md §7: a surface that agrees
+  // with the head at the preload; measured on 8 single-size seeds, the porosity to the head at the
+  // preload is 0.001-0.005 lower). 0: no plate, the top is the highest sphere top (packing-v2).
+  double levelling_plate_N = 0.0;
+  // With the plate: after the stiffening, the plate is pressed down by this load (at the real law,
+  // the deposition friction) until the packing is at rest, then back to its weight; the top
+  // surface is the plate's underside under this load. 0: no bedding (an ablation factor: bedding
+  // at 5 kN made the scatter worse, the top springing back when the load came off).
+  double bedding_load_N = 0.0;
+  // Settled before hand-over: relaxed at the real law until the RMS speed is below this (the
+  // stiffening leaves about 1-2 cm/s), or stops falling (by 5 % per 5000 steps: dense specimens
+  // keep a few rattlers at about 3 cm/s RMS), or 1 s. 0: the fixed short relaxations of packing-v2.
+  double handover_rms_speed_m_per_s = 0.0;
+  // > 0: deposit once with this mu_dep instead of tuning it to the target porosity (an ablation
+  // factor: how much of the scatter the per-seed tuning brings).
+  double fixed_deposition_friction = 0.0;
+
+  static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0}; }
+  static PreparationSpec laboratory() { return {4, 20.0, 0.0, 1e-4, 0.0}; }
+  bool is_legacy() const {
+    return layers == 1 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
+           fixed_deposition_friction == 0.0;
+  }
+  void validate() const;  // throws std::invalid_argument naming the field and the value
+};
+
 struct SpecimenSpec {
   SizeSource sizes;
   double solid_mass_kg;
@@ -37,12 +74,14 @@ struct SpecimenSpec {
   double friction = 0.7;               // restored after deposition
   double wall_friction = 0.7;
   double poisson_ratio = 0.15;
+  PreparationSpec preparation;
 };
 
 struct Packing {
   std::vector<double> x_m, y_m, z_m, radius_m;
-  double porosity = 0.0;               // within 0.9 R, plate to top
-  double top_m = 0.0;
+  double porosity = 0.0;               // within 0.9 R, bottom plate to the top surface
+  double top_m = 0.0;                  // the top surface: the levelling plate's underside, else the highest sphere top
+  double handover_rms_speed_m_per_s = 0.0;  // when the packing was handed over
   double deposition_friction = 0.0;    // mu_dep that produced it
   int attempts = 0;                    // depositions tried
   std::uint64_t steps = 0;             // all deposition steps
@@ -53,7 +92,11 @@ struct Packing {
 // v2: deposition always starts from the response model's mu_dep. v1 started from the mu_dep of the
 // last packing cached for the same experiment, so a specimen depended on what the cache had seen
 // (and on which of K parallel seeds finished first), not on its spec and seed alone.
+// v3: the preparation of PreparationSpec (layers, levelling plate, settled hand-over); a v2
+// packing is a v3 one with PreparationSpec::legacy().
 inline constexpr const char* packing_generator_version = "packing-v2";
+inline constexpr const char* layered_packing_generator_version = "packing-v3";
+const char* generator_version_of(const PreparationSpec& preparation);
 
 // Diameters of the specimen in creation order (a function of the spec and packing seed only).
 std::vector<double> specimen_diameters(const SpecimenSpec& spec);

@@ -11,6 +11,7 @@ add_executable(ugm_unit_tests
   test_model_registry.cpp
   test_dem_physics.cpp
   test_simulation.cpp
+  test_specimen_preparation.cpp
   test_time_step_seeds.cpp
   test_cell_grid.cpp
   test_experiment_data.cpp
@@ -85,6 +86,17 @@ add_test(NAME cli.simulate_rejects_unknown_experiment COMMAND ${expect} 1 "unkno
 add_test(NAME cli.simulate_mini_json
   COMMAND ${expect} 0 "\"n_particles\":[0-9]+.*\"bg_percent\".*\"particle_steps_per_s\""
           ${cli} simulate --experiment ${mini} --json --quiet --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_cache --out ${CMAKE_CURRENT_BINARY_DIR}/cli_mini)
+
+# `prepare`: a laboratory-like specimen, described; asked again, it comes from the cache. Bad
+# preparation options are refused with the option and the value.
+add_test(NAME cli.prepare_layered_json
+  COMMAND ${expect} 0 "\"generator\":\"packing-v3\".*\"top_protrusion_mm\":[0-9.]+.*\"coordination_number\""
+          ${cli} prepare --experiment ${mini} --layers 3 --levelling-plate-N 5 --handover-rms-speed-mm-per-s 0.1 --json --quiet
+          --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_prepare_cache)
+add_test(NAME cli.prepare_rejects_zero_layers COMMAND ${expect} 105 "--layers: Value 0 not in range" ${cli} prepare --experiment ${mini} --layers 0)
+add_test(NAME cli.prepare_rejects_bedding_without_plate
+  COMMAND ${expect} 1 "bedding_load_N 1000: expected 0 without a levelling plate" ${cli} prepare --experiment ${mini} --bedding-load-kN 1
+          --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_prepare_cache)
 
 # Every bad-input example of DATA.md: the message names the file, the field or line and the value,
 # the exit status is 1, and nothing is written (the --plot target stays absent).

@@ -15,6 +15,12 @@ n=$(grep -c '"bg_sd_ratio_first_to_this"' out/scatter_mini_crush.json)
 [ "$n" -eq 2 ] || fail "expected one row per m, found $n"
 # --vary strength keeps packing seed 1: every pair starts with 1.
 grep -A14 '"seed_pairs"' out/scatter_mini_crush.json | tr -d ' \n' | grep -q '\[\[1,1\],\[1,2\],\[1,3\]\]' || fail "seed pairs are not (1, k)"
+# The anatomy: the paper's measure over the 3 choose 3 = 1 triple, a row of descriptors per seed,
+# and the figure of every seed's curve.
+grep -q "curves deviate from their mean by [0-9.]* % (median over 1 triples" first.txt || fail "no deviation from the mean curve"
+[ "$(grep -cE '^1/[123] ' first.txt)" -eq 3 ] || fail "expected a descriptor row per seed"
+[ -s out/scatter_mini_crush_anatomy.png ] && [ -s out/scatter_mini_crush_anatomy.gp ] || fail "no anatomy figure"
+grep -q '"top_protrusion_mm"' out/scatter_mini_crush.json || fail "no descriptors in the JSON"
 "$cli" "${args[@]}" > second.txt || fail "second scatter"
 grep -q "0 DEM runs simulated, 6 reused" second.txt || fail "a repeated scatter simulated again: $(tail -1 second.txt)"
 echo "scatter: $(sed -n 3,4p first.txt | tr -s ' ')"

@@ -110,7 +110,9 @@ TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance",
   CHECK(recovered.packing_seeds == spec.packing_seeds);
   // The provenance names the physics and the packing generator the data were made under.
   CHECK(made.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
-  CHECK(made.raw["provenance"]["generator"]["packing_version"] == ugm::packing_generator_version);
+  CHECK(made.raw["provenance"]["generator"]["packing_version"] == ugm::generator_version_of(spec.run.preparation));
+  CHECK(recovered.run.preparation.layers == spec.run.preparation.layers);
+  CHECK(recovered.run.preparation.levelling_plate_N == spec.run.preparation.levelling_plate_N);
   ugm::SynthSpec again = recovered;
   again.run.cache_dir = scratch("cache_regenerate_fresh");  // from scratch: the packings too
   ugm::synthesise(made, again, second);
