@@ -78,10 +78,15 @@ void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
   cmd.add_option("--layers", preparation.layers, "specimen filled in this many layers, each deposited and settled")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
-  cmd.add_option("--levelling-plate-N", preparation.levelling_plate_N,
-                 "weight of the plate resting on the top while it settles (its underside: the porosity surface); 0: none")
-      ->check(CLI::Range(0.0, 1e4))
-      ->capture_default_str();
+  cmd.add_option_function<double>(
+         "--levelling-plate-kPa", [&preparation](double v) { preparation.levelling_plate_kPa = v, preparation.levelling_plate_N = 0.0; },
+         "pressure of the plate resting on the top while it settles (its underside: the porosity surface); 0: none (default " +
+             number_text(preparation.levelling_plate_kPa) + ")")
+      ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option_function<double>(
+         "--levelling-plate-N", [&preparation](double v) { preparation.levelling_plate_N = v, preparation.levelling_plate_kPa = 0.0; },
+         "the plate given by its weight instead of its pressure")
+      ->check(CLI::Range(0.0, 1e4));
   cmd.add_option_function<double>(
          "--bedding-load-kN", [&preparation](double v) { preparation.bedding_load_N = 1e3 * v; },
          "with the plate: press it down with this load until the packing rests, then lift it (the porosity surface is under this load)")
@@ -93,6 +98,14 @@ void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
          "--handover-rms-speed-mm-per-s", [&preparation](double v) { preparation.handover_rms_speed_m_per_s = v / 1e3; },
          "settle the packing until its RMS speed is below this before the head comes; 0: fixed relaxations only")
       ->check(CLI::Range(0.0, 100.0));
+  cmd.add_option("--porosity-tolerance", preparation.porosity_tolerance,
+                 "tune mu_dep until the porosity lies within this of the target")
+      ->check(CLI::Range(5e-4, 0.05))
+      ->capture_default_str();
+  cmd.add_option("--strike-off", preparation.strike_off_fraction_of_largest_diameter,
+                 "move the spheres whose top stands more than this fraction of the largest diameter above the median surface into the hollows; 0: none")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
 }
 
 CLI::Validator positive_number() { return number_in(HUGE_VAL, "a number > 0", "NUMBER > 0"); }

@@ -21,6 +21,7 @@
 #include "calib/recorded_simulation.hpp"
 #include "core/build_version.hpp"
 #include "core/number_text.hpp"
+#include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 
 namespace ugm {
@@ -504,6 +505,9 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   out["wall_s"] = wall_s;
   out["code_version"] = build_version();
   out["physics_version"] = physics_version;
+  // How the model's specimens were prepared (the fit's parameters hold for this preparation).
+  out["packing_version"] = generator_version_of(spec.run.preparation);
+  out["preparation"] = preparation_json(spec.run.preparation);
   db.finish_study(study, "done", out);
 
   result.json = out;

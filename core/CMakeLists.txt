@@ -21,6 +21,7 @@ add_library(ugm_core
   time_step.cpp
   porosity.cpp
   packing_descriptors.cpp
+  strike_off.cpp
   specimen.cpp
   input_file.cpp
   curve_csv.cpp

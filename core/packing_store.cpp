@@ -81,7 +81,7 @@ nlohmann::json specimen_spec_json(const SpecimenSpec& spec) {
           {"density_kg_m3", spec.density_kg_m3},
           {"mould_radius_m", spec.mould_radius_m},
           {"target_porosity", spec.target_porosity},
-          {"porosity_tolerance", spec.porosity_tolerance},
+          {"porosity_tolerance", spec.preparation.porosity_tolerance},  // here, not in "preparation": packing-v2's key
           {"packing_seed", spec.packing_seed},
           {"reference_modulus_Pa", spec.reference_modulus_Pa},
           {"friction", spec.friction},
@@ -97,23 +97,31 @@ nlohmann::ordered_json preparation_json(const PreparationSpec& p) {
           {"levelling_plate_N", p.levelling_plate_N},
           {"bedding_load_N", p.bedding_load_N},
           {"handover_rms_speed_m_per_s", p.handover_rms_speed_m_per_s}};
+  // Absent: the default (tuned; packing-v2's tolerance), so that every packing and run recorded
+  // before these fields existed keeps its key.
+  if (p.levelling_plate_kPa > 0.0) j["levelling_plate_kPa"] = p.levelling_plate_kPa;
   if (p.fixed_deposition_friction > 0.0) j["fixed_deposition_friction"] = p.fixed_deposition_friction;
+  if (p.porosity_tolerance != PreparationSpec::legacy().porosity_tolerance) j["porosity_tolerance"] = p.porosity_tolerance;
+  if (p.strike_off_fraction_of_largest_diameter > 0.0) j["strike_off_fraction_of_largest_diameter"] = p.strike_off_fraction_of_largest_diameter;
   return j;
 }
 
 PreparationSpec preparation_from_json(const nlohmann::json& j, const std::string& where) {
   if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object");
-  PreparationSpec p;
+  PreparationSpec p = PreparationSpec::legacy();  // what an absent field means
   for (const auto& [key, value] : j.items()) {
     if (!value.is_number()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a number");
     if (key == "layers" && value.is_number_integer()) p.layers = value.get<int>();
     else if (key == "levelling_plate_N") p.levelling_plate_N = value.get<double>();
+    else if (key == "levelling_plate_kPa") p.levelling_plate_kPa = value.get<double>();
     else if (key == "bedding_load_N") p.bedding_load_N = value.get<double>();
     else if (key == "fixed_deposition_friction") p.fixed_deposition_friction = value.get<double>();
     else if (key == "handover_rms_speed_m_per_s") p.handover_rms_speed_m_per_s = value.get<double>();
+    else if (key == "porosity_tolerance") p.porosity_tolerance = value.get<double>();
+    else if (key == "strike_off_fraction_of_largest_diameter") p.strike_off_fraction_of_largest_diameter = value.get<double>();
     else
       throw std::invalid_argument(where + ": unknown or mistyped preparation field '" + key +
-                                  "'; expected layers (an integer), levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction");
+                                  "'; expected layers (an integer), levelling_plate_kPa, levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction, porosity_tolerance, strike_off_fraction_of_largest_diameter");
   }
   p.validate();
   return p;

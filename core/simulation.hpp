@@ -47,7 +47,9 @@ struct RunOptions {
   double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
   int threads = 0;                        // 0: OpenMP's default
-  PreparationSpec preparation;            // how the specimen is built (core/specimen.hpp)
+  // How the specimen is built (core/specimen.hpp): the laboratory-like preparation (packing-v3) since
+  // issue 14; a record without one was made with PreparationSpec::legacy() (packing-v2).
+  PreparationSpec preparation = PreparationSpec::laboratory();
 
   // Throws std::invalid_argument naming the option, its value and the range expected: a fixed
   // speed finite and in (0, max_head_speed_mm_per_s], time_step_safety in (0, 1], record_every_mm
@@ -103,7 +105,7 @@ struct RunResult {
 std::string simulation_key(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options);
 
 SpecimenSpec specimen_for(const Experiment& experiment, const ModelParameters& parameters, std::uint64_t packing_seed,
-                          const PreparationSpec& preparation = {});
+                          const PreparationSpec& preparation = PreparationSpec::laboratory());
 
 // Hooks for the command line; both optional.
 struct SimulationHooks {

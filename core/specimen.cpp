@@ -1,5 +1,7 @@
 #include "core/specimen.hpp"
 
+#include "core/strike_off.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,6 +42,8 @@ constexpr double settled_speed_m_per_s = 1e-3;   // RMS speed below this: at res
 constexpr double insertion_gap_m = 0.2e-3;       // clearance between spheres and to walls at insertion
 constexpr double insertion_solid_fraction = 0.35;
 constexpr double max_deposition_time_s = 3.0;
+constexpr int strike_off_passes = 3;
+constexpr double porosity_noise_per_sqrt_particle = 0.04;  // strike off, settle, look again
 constexpr double deposition_friction_max = 0.7;
 // Each stiffening stage only has to take up the overlaps of the softer one: a few thousand steps.
 constexpr std::uint64_t stiffening_step_limit = 2500;
@@ -288,11 +292,27 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
     for (std::size_t k = 0, i = 0; i < n; ++i)
       if (columns.layer_of[i] <= layer) x[i] = p.x[k], y[i] = p.y[k], z[i] = p.z[k], ++k;
   }
+  const double d_max = *std::max_element(diameters.begin(), diameters.end());
+  for (int pass = 0; prep.strike_off_fraction_of_largest_diameter > 0.0 && pass < strike_off_passes; ++pass) {
+    const int moved = strike_off(x, y, z, diameters, spec.mould_radius_m, prep.strike_off_fraction_of_largest_diameter * d_max,
+                                  insertion_gap_m);
+    if (progress) progress("  strike-off: " + std::to_string(moved) + " proud spheres moved into the hollows");
+    if (moved == 0) break;
+    Particles particles;
+    for (std::size_t i = 0; i < n; ++i)
+      particles.add(x[i], y[i], z[i], diameters[i] / 2.0, spec.density_kg_m3 * sphere_volume(diameters[i]), spec.reference_modulus_Pa);
+    system = std::make_unique<DemSystem>(std::move(particles), material, mould, skin);
+    system->set_law_scale(deposition_softening);
+    steps += relax(*system, material, 0.05, max_deposition_time_s, progress);
+    const Particles& p = system->particles();
+    for (std::size_t i = 0; i < n; ++i) x[i] = p.x[i], y[i] = p.y[i], z[i] = p.z[i];
+  }
 
   Deposition d;
   d.material = material;
-  if (prep.levelling_plate_N > 0.0) {
-    d.plate = std::make_unique<RestingPlate>(RestingPlate{prep.levelling_plate_N});
+  const double plate_weight = prep.plate_weight_N(spec.mould_radius_m);
+  if (plate_weight > 0.0) {
+    d.plate = std::make_unique<RestingPlate>(RestingPlate{plate_weight});
     system->mould().head_present = true;
     system->mould().head_z_m = highest_top(system->particles()) + insertion_gap_m;
   }
@@ -313,14 +333,14 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
     // head of the test will find the specimen at that load.
     const double dt = stable_time_step(system->particles(), material, 0.35, 1.0).time_step_s;
     for (int k = 1; k <= bedding_ramp_steps; ++k) {
-      d.plate->load_N = prep.levelling_plate_N + (prep.bedding_load_N - prep.levelling_plate_N) * k / bedding_ramp_steps;
+      d.plate->load_N = plate_weight + (prep.bedding_load_N - plate_weight) * k / bedding_ramp_steps;
       system->step(dt);
       plate_hook(*system, dt);
     }
     steps += bedding_ramp_steps;
     steps += relax(*system, material, 0.0, 0.5, progress, bedding_hold_step_limit, settled_speed_m_per_s, plate_hook);
     d.bedded_surface_m = system->mould().head_z_m;
-    d.plate->load_N = prep.levelling_plate_N;
+    d.plate->load_N = plate_weight;
     steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
   }
   material.friction = spec.friction;
@@ -359,19 +379,30 @@ const char* generator_version_of(const PreparationSpec& preparation) {
   return preparation.is_legacy() ? packing_generator_version : layered_packing_generator_version;
 }
 
+double PreparationSpec::plate_weight_N(double mould_radius_m) const {
+  return levelling_plate_N > 0.0 ? levelling_plate_N : 1e3 * levelling_plate_kPa * M_PI * mould_radius_m * mould_radius_m;
+}
+
 void PreparationSpec::validate() const {
   auto refuse = [](const std::string& field, double value, const std::string& expected) {
     throw std::invalid_argument("specimen preparation: " + field + " " + number_text(value) + ": expected " + expected);
   };
   if (!(layers >= 1 && layers <= 50)) refuse("layers", layers, "1 to 50 layers");
+  if (!(levelling_plate_kPa >= 0.0 && levelling_plate_kPa <= 100.0))
+    refuse("levelling_plate_kPa", levelling_plate_kPa, "a plate pressure in [0, 100] kPa");
   if (!(levelling_plate_N >= 0.0 && levelling_plate_N <= 1e4)) refuse("levelling_plate_N", levelling_plate_N, "a plate weight in [0, 1e4] N");
-  if (!(bedding_load_N >= 0.0 && bedding_load_N <= 1e5)) refuse("bedding_load_N", bedding_load_N, "a load in [0, 1e5] N");
-  if (bedding_load_N > 0.0 && !(levelling_plate_N > 0.0))
+  if (levelling_plate_kPa > 0.0 && levelling_plate_N > 0.0)
+    refuse("levelling_plate_N", levelling_plate_N, "0 when the plate is given by its pressure (levelling_plate_kPa " + number_text(levelling_plate_kPa) + ")");
+  if (bedding_load_N > 0.0 && !(levelling_plate_kPa > 0.0 || levelling_plate_N > 0.0))
     refuse("bedding_load_N", bedding_load_N, "0 without a levelling plate (it is the plate that is pressed down)");
   if (!(fixed_deposition_friction >= 0.0 && fixed_deposition_friction <= deposition_friction_max))
     refuse("fixed_deposition_friction", fixed_deposition_friction, "0 (tuned) or a friction in (0, " + number_text(deposition_friction_max) + "]");
   if (!(handover_rms_speed_m_per_s >= 0.0 && handover_rms_speed_m_per_s <= 0.1))
     refuse("handover_rms_speed_m_per_s", handover_rms_speed_m_per_s, "an RMS speed in [0, 0.1] m/s");
+  if (!(porosity_tolerance >= 5e-4 && porosity_tolerance <= 0.05))
+    refuse("porosity_tolerance", porosity_tolerance, "a porosity tolerance in [0.0005, 0.05]");
+  if (!(strike_off_fraction_of_largest_diameter >= 0.0 && strike_off_fraction_of_largest_diameter <= 1.0))
+    refuse("strike_off_fraction_of_largest_diameter", strike_off_fraction_of_largest_diameter, "0 (none) or a fraction of the largest diameter in (0, 1]");
 }
 
 std::vector<double> specimen_diameters(const SpecimenSpec& spec) {
@@ -418,7 +449,10 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
     say(p);
     return p;
   };
-  const double tolerance = spec.porosity_tolerance;
+  // Never tighter than the packing's own noise: porosity(mu_dep) jumps by about 0.04 / sqrt(N)
+  // between neighbouring mu_dep (measured: +-0.02 for the 100 spheres of the test moulds, +-0.002
+  // for the 492 of single_35kN), and asking for less only re-rolls the deposition.
+  const double tolerance = std::max(spec.preparation.porosity_tolerance, porosity_noise_per_sqrt_particle / std::sqrt(double(diameters.size())));
   Packing best;
   double best_error = INFINITY;
   auto consider = [&](const Packing& p) {

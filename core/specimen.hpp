@@ -25,21 +25,28 @@ struct EqualSpheres {
 };
 using SizeSource = std::variant<EqualSpheres, VolumeGradation>;
 
-// How the specimen is built (the factors of the specimen-scatter ablation, issue 14). The defaults
-// are packing-v2's single pour (`legacy()`); `laboratory()` is the laboratory-like preparation of
-// packing-v3 that the ablation chose (results/specimen-scatter.md): 4 layers, a 20 N levelling plate
-// (2.5 kPa over the 100 mm mould: a 2 kg cover plate), settled to 0.1 mm/s RMS before hand-over.
-// It becomes the default with the next physics version, once the shipped datasets are regenerated.
+// How the specimen is built (the factors of the specimen-scatter ablation, issue 14). The fields'
+// defaults are packing-v2's single pour (`legacy()`), which is also what an absent field of a record
+// means; `laboratory()` is the laboratory-like preparation of packing-v3 that the ablation chose
+// (results/specimen-scatter.md) and a run's default (RunOptions): 4 layers, a 2.5 kPa levelling plate
+// (19.6 N over the 100 mm mould: a 2 kg cover plate), settled to 0.1 mm/s RMS before hand-over,
+// mu_dep tuned to within 0.002 of the target porosity, the top struck off at a quarter of the
+// largest diameter.
 struct PreparationSpec {
   // The mould is filled in this many layers of equal mass and equal gradation (the sizes, largest
   // first, are dealt out to the layers in turn), each inserted over the settled one below, deposited
   // and settled before the next ("filled into the cylinder uniformly layer by layer").
   int layers = 1;
-  // Weight of a plate resting on the last layer while it settles, stiffens and is handed over; its
-  // underside is the top surface the porosity is measured to (MODEL.md §7: a surface that agrees
-  // with the head at the preload; measured on 8 single-size seeds, the porosity to the head at the
-  // preload is 0.001-0.005 lower). 0: no plate, the top is the highest sphere top (packing-v2).
+  // A plate resting on the last layer while it settles, stiffens and is handed over; its underside
+  // is the top surface the porosity is measured to (MODEL.md §7: a surface that agrees with the head
+  // at the preload; measured on 8 single-size seeds, the porosity to the head at the preload is
+  // 0.001-0.005 lower). Given as the pressure it exerts (so that one plate suits every mould: a
+  // 20 N plate, right for the 100 mm mould, pressed the 50 mm test moulds at 10 kPa and made their
+  // packings collapse at hand-over), or as its weight; at most one of the two. Both 0: no plate, the
+  // top is the highest sphere top (packing-v2).
+  double levelling_plate_kPa = 0.0;
   double levelling_plate_N = 0.0;
+  double plate_weight_N(double mould_radius_m) const;
   // With the plate: after the stiffening, the plate is pressed down by this load (at the real law,
   // the deposition friction) until the packing is at rest, then back to its weight; the top
   // surface is the plate's underside under this load. 0: no bedding (an ablation factor: bedding
@@ -52,12 +59,22 @@ struct PreparationSpec {
   // > 0: deposit once with this mu_dep instead of tuning it to the target porosity (an ablation
   // factor: how much of the scatter the per-seed tuning brings).
   double fixed_deposition_friction = 0.0;
+  // mu_dep is tuned until the porosity lies within this of the target (MODEL.md §7). packing-v2:
+  // 0.0075, half the +-0.015 acceptance. The porosity the head meets at the preload follows it and
+  // the compression at Pmax follows that (r = 0.90 over 8 laboratory-like seeds at 0.0075), so the
+  // laboratory-like preparation tunes closer (results/specimen-scatter.md).
+  double porosity_tolerance = 0.0075;
+  // After the last layer has settled, the top is struck off: a sphere whose top stands more than
+  // this fraction of the largest diameter above the median surface is moved into the lowest hollow
+  // (what a laboratory does by hand; the ones left proud by the pour made the soft specimens of the
+  // ablation, results/specimen-scatter.md). 0: no strike-off.
+  double strike_off_fraction_of_largest_diameter = 0.0;
 
-  static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0}; }
-  static PreparationSpec laboratory() { return {4, 20.0, 0.0, 1e-4, 0.0}; }
+  static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0075, 0.0}; }
+  static PreparationSpec laboratory() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25}; }
   bool is_legacy() const {
-    return layers == 1 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
-           fixed_deposition_friction == 0.0;
+    return layers == 1 && levelling_plate_kPa == 0.0 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
+           fixed_deposition_friction == 0.0 && porosity_tolerance == 0.0075 && strike_off_fraction_of_largest_diameter == 0.0;
   }
   void validate() const;  // throws std::invalid_argument naming the field and the value
 };
@@ -68,7 +85,6 @@ struct SpecimenSpec {
   double density_kg_m3 = 2650.0;
   double mould_radius_m = 0.05;
   double target_porosity = 0.0;        // within 0.9 R (required: prepare_packing refuses 0)
-  double porosity_tolerance = 0.0075;  // half the issue's +-0.015 acceptance; porosity(mu_dep) is noisy
   std::uint64_t packing_seed = 1;
   double reference_modulus_Pa = 45e9;  // the packing is made at this E; runs at other E relax on loading
   double friction = 0.7;               // restored after deposition

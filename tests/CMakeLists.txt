@@ -95,7 +95,7 @@ add_test(NAME cli.prepare_layered_json
           --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_prepare_cache)
 add_test(NAME cli.prepare_rejects_zero_layers COMMAND ${expect} 105 "--layers: Value 0 not in range" ${cli} prepare --experiment ${mini} --layers 0)
 add_test(NAME cli.prepare_rejects_bedding_without_plate
-  COMMAND ${expect} 1 "bedding_load_N 1000: expected 0 without a levelling plate" ${cli} prepare --experiment ${mini} --bedding-load-kN 1
+  COMMAND ${expect} 1 "bedding_load_N 1000: expected 0 without a levelling plate" ${cli} prepare --experiment ${mini} --bedding-load-kN 1 --levelling-plate-N 0
           --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_prepare_cache)
 
 # Every bad-input example of DATA.md: the message names the file, the field or line and the value,

@@ -27,6 +27,10 @@ ugm::Experiment mini_crush_data(const fs::path& dir) {
   truth.parameters.sigma_w_MPa = 220.0;
   truth.parameters.cw = 0.5;
   truth.run.cache_dir = dir / "cache";
+  // packing-v2's single pour, in the data and in the fit (below): with the laboratory-like
+  // preparation of the 50 mm test mould (4 layers one sphere deep) the same fit leaves Cw not
+  // identifiable at 8 seeds (measured: 0.37 for 0.5), while E and sigma_w are recovered.
+  truth.run.preparation = ugm::PreparationSpec::legacy();
   ugm::synthesise(ugm::load_experiment((fixtures / "mini_crush").string()), truth, dir / "data");
   return ugm::load_experiment((dir / "data").string());
 }
@@ -51,6 +55,7 @@ TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][sl
   spec.seeds = 8;  // with 4, Cw is not told apart from sigma_w on this small specimen
   spec.max_evals = 40;
   spec.run.cache_dir = dir / "cache";
+  spec.run.preparation = ugm::PreparationSpec::legacy();  // as the data were made
   const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
   for (const auto& [name, value] : {std::pair{"E_GPa", 30.0}, std::pair{"sigma_w_MPa", 220.0}, std::pair{"cw", 0.5}}) {
     INFO(name << ": " << fit.json["parameters"][name].dump());

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "calib/curve_scatter.hpp"
 #include "core/experiment.hpp"
@@ -12,6 +13,7 @@
 #include "core/packing_store.hpp"
 #include "core/simulation.hpp"
 #include "core/specimen.hpp"
+#include "core/strike_off.hpp"
 
 namespace fs = std::filesystem;
 
@@ -95,7 +97,7 @@ TEST_CASE("a layered specimen levelled under a plate meets its porosity to the p
   const ugm::SpecimenSpec spec = mini_spec(preparation);
   const ugm::Packing p = ugm::prepare_packing(spec);
   CHECK(p.generator_version == "packing-v3");
-  CHECK(std::abs(p.porosity - spec.target_porosity) <= spec.porosity_tolerance);
+  CHECK(std::abs(p.porosity - spec.target_porosity) <= spec.preparation.porosity_tolerance);
   // Settled below the criterion or until the RMS speed stops falling (a few rattlers): in any case
   // well below what the same specimen is handed over at without the settling.
   ugm::PreparationSpec unsettled = preparation;
@@ -124,13 +126,49 @@ TEST_CASE("the levelling plate's surface agrees with the head at the preload", "
   ugm::RunOptions options;
   options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_plate_surface";
   fs::remove_all(options.cache_dir);
-  options.packing_seed = 2;
-  options.preparation.layers = 3;
-  options.preparation.levelling_plate_N = 5.0;
-  options.preparation.handover_rms_speed_m_per_s = 1e-4;
+  options.packing_seed = 2;  // the default preparation: laboratory-like, its plate at 2.5 kPa
   const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_equal").string());
   const ugm::RunResult r = ugm::simulate(experiment, {}, options);
   INFO("porosity to the plate " << r.porosity << ", to the head at the preload " << r.porosity_at_preload);
   CHECK(std::abs(r.porosity_at_preload - r.porosity) < 0.01);
   CHECK(r.compression.head_contacts_at_preload >= 1);
+}
+
+TEST_CASE("strike-off moves a proud sphere into the lowest hollow, onto the spheres there, and nothing else", "[packing]") {
+  // Simple cubic stacking of 10 mm spheres, two layers, except in the column [0, 25) x [0, 25) mm,
+  // which holds the bottom layer only; one sphere sits on a top-layer sphere at (-15, -15) mm.
+  const double d = 10e-3, r = d / 2.0, gap = 0.2e-3, mould_radius = 50e-3;
+  std::vector<double> x, y, z, diameters;
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; ++j) {
+      const double px = (10.0 * i + 5.0) * 1e-3, py = (10.0 * j + 5.0) * 1e-3;
+      if (std::hypot(px, py) > mould_radius - r) continue;
+      for (int layer = 0; layer < 2; ++layer) {
+        if (layer == 1 && px >= 0.0 && px < 25e-3 && py >= 0.0 && py < 25e-3) continue;
+        x.push_back(px), y.push_back(py), z.push_back(r + layer * d), diameters.push_back(d);
+      }
+    }
+  const std::size_t proud = x.size();
+  x.push_back(-15e-3), y.push_back(-15e-3), z.push_back(r + 2 * d), diameters.push_back(d);
+  const std::vector<double> x0 = x, y0 = y, z0 = z;
+
+  CHECK(ugm::strike_off(x, y, z, diameters, mould_radius, 0.25 * d, gap) == 1);
+  // To the column's centre (12.5, 12.5) mm, resting on the bottom sphere at (15, 15) mm, the nearest:
+  // z = r + sqrt((d + gap)^2 - 2 (2.5 mm)^2).
+  CHECK(x[proud] == Approx(12.5e-3));
+  CHECK(y[proud] == Approx(12.5e-3));
+  CHECK(z[proud] == Approx(r + std::sqrt((d + gap) * (d + gap) - 2.0 * 2.5e-3 * 2.5e-3)).epsilon(1e-12));
+  for (std::size_t i = 0; i < proud; ++i) {
+    INFO("sphere " << i);
+    CHECK((x[i] == x0[i] && y[i] == y0[i] && z[i] == z0[i]));
+    const double distance = std::sqrt((x[i] - x[proud]) * (x[i] - x[proud]) + (y[i] - y[proud]) * (y[i] - y[proud]) +
+                                      (z[i] - z[proud]) * (z[i] - z[proud]));
+    CHECK(distance >= d + gap - 1e-12);
+  }
+  // Level now: nothing stands proud, nothing moves.
+  CHECK(ugm::strike_off(x, y, z, diameters, mould_radius, 0.25 * d, gap) == 0);
+  // A threshold above the protrusion (10 mm) leaves the sphere where it was.
+  std::vector<double> x1 = x0, y1 = y0, z1 = z0;
+  CHECK(ugm::strike_off(x1, y1, z1, diameters, mould_radius, 1.01 * d, gap) == 0);
+  CHECK(z1[proud] == z0[proud]);
 }

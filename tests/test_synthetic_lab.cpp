@@ -113,6 +113,7 @@ TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance",
   CHECK(made.raw["provenance"]["generator"]["packing_version"] == ugm::generator_version_of(spec.run.preparation));
   CHECK(recovered.run.preparation.layers == spec.run.preparation.layers);
   CHECK(recovered.run.preparation.levelling_plate_N == spec.run.preparation.levelling_plate_N);
+  CHECK(recovered.run.preparation.levelling_plate_kPa == spec.run.preparation.levelling_plate_kPa);
   ugm::SynthSpec again = recovered;
   again.run.cache_dir = scratch("cache_regenerate_fresh");  // from scratch: the packings too
   ugm::synthesise(made, again, second);
@@ -132,11 +133,19 @@ TEST_CASE("the shipped single_20kN dataset regenerates exactly from its provenan
   CHECK(without_code_version(out / "experiment.json") == without_code_version(data.definition_file));
 }
 
-TEST_CASE("every shipped synthetic dataset records the physics it was made under", "[synth][shipped]") {
+TEST_CASE("every shipped synthetic dataset records the physics and the preparation it was made under", "[synth][shipped]") {
   for (const char* id : {"single_35kN", "single_20kN", "dense_35kN", "dense_50kN"}) {
     const ugm::Experiment data = ugm::load_experiment((shipped / id).string());
     INFO(id);
     CHECK(data.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
+  }
+  // The single-size datasets are made with today's default preparation (issue 14: packing-v3). The
+  // dense ones still record packing-v2's: their regeneration (15 000 particles, 6 runs to 50 kN)
+  // waits for the faster dense deposition of issue 14.
+  for (const char* id : {"single_35kN", "single_20kN"}) {
+    const ugm::Experiment data = ugm::load_experiment((shipped / id).string());
+    INFO(id);
+    CHECK(data.raw["provenance"]["generator"]["packing_version"] == ugm::generator_version_of(ugm::RunOptions{}.preparation));
   }
 }
 

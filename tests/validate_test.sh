@@ -16,8 +16,12 @@ args=(validate --params fit/fit_mini_crush.json --experiment held_out --seeds 2 
 [ -s out/validation_mini_crush.png ] && [ -s out/validation_mini_crush.csv ] && [ -s out/validation_mini_crush.gp ] || fail "no plot"
 field() { grep -o "\"$1\": [^,]*" "$2" | head -1 | sed 's/.*: //'; }
 first=$(field runs_simulated out/validation.json)
-# 2 seeds at the fitted point (recorded by the fit already) plus 2 for each of the 2 propagated parameters.
-[ "$first" -eq 4 ] || fail "first validate simulated $first runs, expected 4 (the fit had recorded the other 2)"
+# 2 seeds at the fitted point (recorded by the fit already) plus 2 for each parameter with an
+# interval, which is propagated at +1 se (sigma_w at least; E too when 2 seeds see it).
+propagated=$(tr -d '\n ' < out/validation.json | grep -o '"propagated":\[[^]]*\]' | head -1 | grep -o '"[A-Za-z_]*"' | grep -vc propagated)
+[ "$propagated" -ge 1 ] || fail "nothing propagated: $(grep -A3 '"propagated"' out/validation.json)"
+[ "$first" -eq $((2 * propagated)) ] ||
+  fail "first validate simulated $first runs, expected $((2 * propagated)) for $propagated propagated (the fit had recorded the other 2)"
 for key in curve_error_max_percent curve_error_rms_percent inside_band_percent bg_sim_mean_percent bg_sim_min_percent bg_sim_max_percent bg_meas_mean_percent; do
   grep -q "\"$key\": [-0-9]" out/validation.json || fail "validation file lacks $key"
 done
@@ -25,7 +29,7 @@ cp out/validation.json first.json
 "$cli" "${args[@]}" > second.txt || fail "second validate"
 second=$(field runs_simulated out/validation.json)
 [ "$second" -eq 0 ] || fail "a repeated validate simulated $second runs"
-grep -q "0 DEM runs simulated, 6 reused" second.txt || fail "the second call did not say it reused every run: $(tail -1 second.txt)"
+grep -q "0 DEM runs simulated, $((2 + 2 * propagated)) reused" second.txt || fail "the second call did not say it reused every run: $(tail -1 second.txt)"
 for key in curve_error_max_percent bg_sim_mean_percent inside_band_percent; do
   [ "$(field $key first.json)" = "$(field $key out/validation.json)" ] || fail "$key changed on the second call"
 done
