@@ -47,8 +47,11 @@ nlohmann::ordered_json correlation(const std::vector<double>& a, const std::vect
   const double ma = std::accumulate(a.begin(), a.end(), 0.0) / double(n), mb = std::accumulate(b.begin(), b.end(), 0.0) / double(n);
   double sab = 0.0, saa = 0.0, sbb = 0.0;
   for (std::size_t i = 0; i < n; ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
-  if (!(saa > 0.0 && sbb > 0.0) || !std::isfinite(sab)) return nullptr;
-  return sab / std::sqrt(saa * sbb);
+  // A descriptor of one packing read over several strength seeds differs between them only in its
+  // last bits (the porosity at the preload, say): that is not variation, and its rounding gave |r| > 1.
+  auto varies = [n](double ss, double mean) { return std::sqrt(ss / double(n)) > 1e-9 * std::abs(mean) && ss > 0.0; };
+  if (!varies(saa, ma) || !varies(sbb, mb) || !std::isfinite(sab)) return nullptr;
+  return std::clamp(sab / std::sqrt(saa * sbb), -1.0, 1.0);
 }
 
 // Per seed, how its specimen was prepared and what it did, and how each descriptor goes with the

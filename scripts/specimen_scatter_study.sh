@@ -22,18 +22,23 @@ experiment=single_35kN
 [[ $seeds =~ ^[0-9]+$ && $seeds -ge 3 ]] || { echo "usage: $0 [SEEDS >= 3]" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
 
-lab="--layers 4 --levelling-plate-N 20 --handover-rms-speed-mm-per-s 0.1"
+# The laboratory-like preparation is the default since issue 14; packing-v2 is spelled out.
+legacy="--layers 1 --strike-off 0 --levelling-plate-kPa 0 --handover-rms-speed-mm-per-s 0 --porosity-tolerance 0.0075"
 # name | what changes | scatter options
 rows=(
-  "packing-v2|packing-v2 (today's default): one pour, porosity to the highest sphere top|"
-  "laboratory|laboratory-like (packing-v3): 4 layers, 20 N levelling plate, settled to 0.1 mm/s|$lab"
-  "one-pour|laboratory, but filled in one pour|--layers 1 --levelling-plate-N 20 --handover-rms-speed-mm-per-s 0.1"
-  "eight-layers|laboratory, but 8 layers|--layers 8 --levelling-plate-N 20 --handover-rms-speed-mm-per-s 0.1"
-  "no-plate|laboratory, but no levelling plate (porosity to the highest top)|--layers 4 --handover-rms-speed-mm-per-s 0.1"
-  "not-settled|laboratory, but handed over unsettled (the stiffening leaves 1-2 cm/s)|--layers 4 --levelling-plate-N 20"
-  "bedded-5kN|laboratory, plus bedding in under 5 kN on the plate|$lab --bedding-load-kN 5"
-  "fixed-mu-dep|laboratory, but mu_dep fixed at 0.505 for every seed (not tuned to the porosity)|$lab --fixed-deposition-friction 0.505"
-  "head-10mm-s|laboratory, but the head at a fixed 10 mm/s (controlled: 30-160 mm/s)|$lab --speed-mm-per-s 10"
+  "packing-v2|packing-v2 (the default before issue 14): one pour, porosity to the highest sphere top, within 0.0075|$legacy"
+  "laboratory|laboratory-like (packing-v3, the default): 4 layers, top struck off at 0.25 d_max, 2.5 kPa levelling plate (19.6 N), settled to 0.1 mm/s, porosity within 0.002|"
+  "tolerance-0.0075|laboratory, but the porosity tuned to within 0.0075 only (as packing-v2)|--porosity-tolerance 0.0075"
+  "no-strike-off|laboratory, but the top not struck off|--strike-off 0"
+  "strike-off-0.2|laboratory, but struck off at 0.2 d_max|--strike-off 0.2"
+  "one-pour|laboratory, but filled in one pour|--layers 1"
+  "eight-layers|laboratory, but 8 layers|--layers 8"
+  "no-plate|laboratory, but no levelling plate (porosity to the highest top)|--levelling-plate-kPa 0"
+  "plate-6.4kPa|laboratory, but a 6.4 kPa levelling plate (50 N)|--levelling-plate-kPa 6.4"
+  "not-settled|laboratory, but handed over unsettled (the stiffening leaves 1-2 cm/s)|--handover-rms-speed-mm-per-s 0"
+  "bedded-5kN|laboratory, plus bedding in under 5 kN on the plate|--bedding-load-kN 5"
+  "fixed-mu-dep|laboratory, but mu_dep fixed at 0.505 for every seed (not tuned to the porosity)|--fixed-deposition-friction 0.505"
+  "head-10mm-s|laboratory, but the head at a fixed 10 mm/s (controlled: 30-160 mm/s)|--speed-mm-per-s 10"
 )
 
 report=$out/specimen-scatter.md
@@ -84,7 +89,7 @@ summarise() {
   echo "(every seed's curve, and u(Pmax) against the top's protrusion) is \`scatter_${experiment}_anatomy.png\`"
   echo "there."
   echo
-  echo "| row | preparation (one factor changed from the laboratory-like one) | deviation from the mean curve, median (range) | u(Pmax) mm | Bg % | top out mm | head | early | porosity at preload |"
+  echo "| row | preparation (one factor changed from the laboratory-like default) | deviation from the mean curve, median (range) | u(Pmax) mm | Bg % | top out mm | head | early | porosity at preload |"
   echo "|---|---|---|---|---|---|---|---|---|"
 } > "$tmp"
 
@@ -115,7 +120,7 @@ done
 for speed in controlled 1; do
   for k in 1 2; do  # the two seeds side by side, one thread each
     # shellcheck disable=SC2086
-    "$ugm" simulate --experiment "$experiment" --packing-seed $k --strength-seed $k --db "$db" --threads 1 --quiet --json $lab \
+    "$ugm" simulate --experiment "$experiment" --packing-seed $k --strength-seed $k --db "$db" --threads 1 --quiet --json \
       $( [ "$speed" = controlled ] || echo "--speed-mm-per-s $speed" ) > "$tmp.$speed.$k" &
   done
   wait
@@ -129,6 +134,23 @@ for speed in controlled 1; do
   done
 done
 
+# Which of the two seeds carries a seed's deviation: the packing of each seed with the strengths of
+# two others, and the other way round (the laboratory-like preparation).
+{
+  echo
+  echo "## Packing or strengths: every seed's packing with other strength seeds (laboratory-like, seeds 1-4)"
+  echo
+  echo "| packing seed | strength seed | u(Pmax) mm | Bg % |"
+  echo "|---|---|---|---|"
+} >> "$tmp"
+for pair in "1 1" "1 4" "2 2" "2 4" "4 4" "4 1" "4 2" "3 3" "3 4" "4 3"; do
+  read -r packing strength <<< "$pair"
+  json=$("$ugm" simulate --experiment "$experiment" --packing-seed "$packing" --strength-seed "$strength" --db "$db" --quiet --json)
+  u=$(grep -o '"max_compression_mm":[^,]*' <<< "$json" | cut -d: -f2)
+  bg=$(grep -o '"bg_percent":[^,]*' <<< "$json" | cut -d: -f2)
+  printf '| %s | %s | %.3f | %.2f |\n' "$packing" "$strength" "$u" "$bg" >> "$tmp"
+done
+
 # Deposition time, each preparation alone, from an empty cache.
 {
   echo
@@ -137,7 +159,7 @@ done
   echo "| preparation | depositions tried | wall s | porosity | top out mm | handed over at mm/s |"
   echo "|---|---|---|---|---|---|"
 } >> "$tmp"
-for row in "packing-v2|" "laboratory|$lab"; do
+for row in "packing-v2|$legacy" "laboratory|"; do
   IFS='|' read -r name options <<< "$row"
   cache=$(mktemp -d)
   # shellcheck disable=SC2086
