@@ -10,6 +10,6 @@ set ylabel 'P_z (kN)'
 set key left top
 plot 'single_35kN_measured.csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#4060a0' title 'min-max band', \
   '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2 lc rgb '#203060' title 'mean', \
-  '' using 2:(strcol(1) eq 'r1' ? $3 : NaN) with lines lw 1 title 'r1 (Bg 1.63 %)', \
-  '' using 2:(strcol(1) eq 'r2' ? $3 : NaN) with lines lw 1 title 'r2 (Bg 1.83 %)', \
-  '' using 2:(strcol(1) eq 'r3' ? $3 : NaN) with lines lw 1 title 'r3 (Bg 2.23 %)'
+  '' using 2:(strcol(1) eq 'repetition_1' ? $3 : NaN) with lines lw 1 title 'r1 (Bg 0.61 %)', \
+  '' using 2:(strcol(1) eq 'repetition_2' ? $3 : NaN) with lines lw 1 title 'r2 (Bg 2.85 %)', \
+  '' using 2:(strcol(1) eq 'repetition_3' ? $3 : NaN) with lines lw 1 title 'r3 (Bg 1.63 %)'
