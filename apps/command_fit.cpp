@@ -21,6 +21,7 @@
 #include "calib/run_database.hpp"
 #include "core/atomic_file.hpp"
 #include "core/number_text.hpp"
+#include "core/safe_file_stem.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {
@@ -50,7 +51,8 @@ double parse_number(const std::string& text, const std::string& context) {
 }
 
 struct FitOptions {
-  std::string experiment, experiments_root = "experiments";
+  std::vector<std::string> experiments;
+  std::string experiments_root = "experiments";
   std::string fit = "E_GPa,sigma_w_MPa,cw";
   std::vector<std::string> set, start, bounds;
   std::string params;
@@ -59,13 +61,15 @@ struct FitOptions {
   double initial_part_kN = 5.0;
   std::vector<double> m_candidates{2.0, 3.0, 3.87, 5.0, 7.0};
   bool fit_given = false;
+  std::string name;  // of the result file; default: the experiment ids joined
   std::string db, out = "results";
   bool quiet = false, json = false;
 };
 
-void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::path& dir) {
+// One experiment's measured band and fitted seeds; `name` is the figure's file stem.
+void draw_fit(const Experiment& e, const ExperimentFit& part, const FitResult& r, const std::string& name, const std::filesystem::path& dir) {
   GnuplotFigure figure;
-  figure.name = "fit_" + e.id;
+  figure.name = name;
   figure.csv = "series,compression_mm,force_kN,min_kN,max_kN\n";
   char row[160];
   std::size_t all_reps = 0;
@@ -77,22 +81,24 @@ void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::pa
     figure.csv += row;
   }
   std::string series;
-  for (std::size_t k = 0; k < r.best_runs.size(); ++k) {
+  double bg_simulated = 0.0;
+  for (const RunResult& run : part.best_runs) bg_simulated += run.bg_percent / double(part.best_runs.size());
+  for (std::size_t k = 0; k < part.best_runs.size(); ++k) {
     const std::string id = "seed" + std::to_string(k + 1);
-    for (const CurvePoint& p : r.best_runs[k].compression.curve) {
+    for (const CurvePoint& p : part.best_runs[k].compression.curve) {
       if (p.unloading) break;
       std::snprintf(row, sizeof row, "%s,%.4f,%.4f,,\n", id.c_str(), units::m_to_mm(p.compression_m), units::N_to_kN(p.force_N));
       figure.csv += row;
     }
     char title[96];
-    std::snprintf(title, sizeof title, "fitted, seed %zu (Bg %.2f %%)", k + 1, r.best_runs[k].bg_percent);
+    std::snprintf(title, sizeof title, "fitted, seed %zu (Bg %.2f %%)", k + 1, part.best_runs[k].bg_percent);
     series += ", \\\n  '' using 2:(strcol(1) eq '" + id + "' ? $3 : NaN) with lines lw 1.5 title " + gnuplot_string(title);
   }
   const auto& p = r.json["parameters"];
   char title[256];
   std::snprintf(title, sizeof title, "%s fit: E %.1f GPa, sigma_w %.0f MPa, Cw %.3f; Bg measured %.2f %%, simulated %.2f %%", e.id.c_str(),
                 p["E_GPa"]["value"].get<double>(), p["sigma_w_MPa"]["value"].get<double>(), p["cw"]["value"].get<double>(),
-                r.targets.bg_mean_percent, r.json["seed_scatter_at_optimum"]["bg_mean_percent"].get<double>());
+                part.targets.bg_mean_percent, bg_simulated);
   figure.script_body = "set title " + gnuplot_string(title) + " noenhanced\n"
                        "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
                        "plot " + gnuplot_string(figure.name + ".csv") + " using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) "
@@ -103,7 +109,21 @@ void draw_fit(const Experiment& e, const FitResult& r, const std::filesystem::pa
 
 void run(FitOptions o) {
   // Everything is checked before the first simulation.
-  const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
+  std::vector<Experiment> experiments;
+  for (const std::string& id : o.experiments) experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
+  for (std::size_t a = 0; a < experiments.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (experiments[a].id == experiments[b].id)
+        throw std::invalid_argument("--experiment " + o.experiments[a] + ": experiment " + experiments[a].id + " is given twice");
+  if (o.procedure == "paper" && experiments.size() > 1)
+    throw std::invalid_argument("--procedure paper fits one experiment; give one --experiment, or --procedure joint for several");
+  const Experiment& experiment = experiments.front();
+  std::string name = o.name;
+  if (name.empty())
+    for (const Experiment& e : experiments) name += (name.empty() ? "" : "_and_") + e.id;
+  if (!is_safe_file_stem(name))
+    throw std::invalid_argument("--name '" + name.substr(0, 120) + "' (the result file's name, fit_<name>.json): expected " + safe_file_stem_rule +
+                                (o.name.empty() ? "; the experiment ids joined are too long, give --name" : ""));
   FitSpec spec = o.spec;
   if (!o.params.empty()) spec.start = parameters_from_fit_file(o.params);
   spec.fit.clear();
@@ -133,7 +153,8 @@ void run(FitOptions o) {
     spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
   }
   spec.validate();
-  measured_targets(experiment, spec.objective, static_cast<std::size_t>(std::max(1, spec.seeds)));  // data fit to be fitted?
+  for (const Experiment& e : experiments)
+    measured_targets(e, spec.objective, static_cast<std::size_t>(std::max(1, spec.seeds)));  // data fit to be fitted?
   PaperProcedureSpec paper;
   if (o.procedure == "paper") {
     if (o.fit_given) throw std::invalid_argument("--fit " + o.fit + ": --procedure paper fits E_GPa, then sigma_w_MPa and cw, then reports m; leave --fit out");
@@ -148,7 +169,7 @@ void run(FitOptions o) {
   const std::filesystem::path db = default_run_database_path(o.db);
   std::function<void(const FitProgress&)> progress;
   if (!o.quiet) {
-    std::cerr << "fitting " << experiment.id << ": " << (o.procedure == "paper" ? "the paper's staged procedure" : o.fit) << " with " << spec.algorithm << (spec.global ? " after " + spec.global_algorithm : "")
+    std::cerr << "fitting " << name << ": " << (o.procedure == "paper" ? "the paper's staged procedure" : o.fit) << " with " << spec.algorithm << (spec.global ? " after " + spec.global_algorithm : "")
               << ", K = " << spec.seeds << " seeds per point, at most " << spec.max_evals << " evaluations; runs in " << db.string() << "\n";
     progress = [&spec](const FitProgress& f) {
       const double per_eval = f.elapsed_s / std::max(1, f.evaluation);
@@ -166,18 +187,26 @@ void run(FitOptions o) {
   require_writable_folder(o.out);  // before the first simulation, not after the last
   check_run_options(spec.run);
   const FitResult result =
-      o.procedure == "paper" ? run_paper_procedure(db, experiment, paper, progress) : run_fit(db, experiment, spec, progress);
+      o.procedure == "paper" ? run_paper_procedure(db, experiment, paper, progress) : run_fit(db, experiments, spec, progress);
 
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
-  const std::filesystem::path file = out_dir / ("fit_" + experiment.id + ".json");
+  const std::filesystem::path file = out_dir / ("fit_" + name + ".json");
   write_file_atomically(file, result.json.dump(2) + "\n");
-  draw_fit(experiment, result, out_dir);
+  std::vector<std::string> figures;
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    // one experiment: fit_<name>.png as ever; several: fit_<name>__<id>.png each
+    std::string figure = "fit_" + name;
+    if (experiments.size() > 1) figure += "__" + experiments[e].id;
+    if (!is_safe_file_stem(figure)) figure = "fit_" + name + "__" + std::to_string(e + 1);
+    draw_fit(experiments[e], result.experiments[e], result, figure, out_dir);
+    figures.push_back((out_dir / (figure + ".png")).string());
+  }
   if (o.json) {
     std::cout << result.json.dump() << "\n";
     return;
   }
-  std::printf("%s: objective %.3f (chi2/dof %.2f), %d evaluations, %d DEM runs simulated, %d reused, %.0f s\n", experiment.id.c_str(),
+  std::printf("%s: objective %.3f (chi2/dof %.2f), %d evaluations, %d DEM runs simulated, %d reused, %.0f s\n", name.c_str(),
               result.json["objective"].get<double>(), result.json["chi2_per_dof"].get<double>(), result.evaluations, result.runs_simulated,
               result.runs_reused, result.json["wall_s"].get<double>());
   for (const auto& name : spec.fit) {
@@ -196,11 +225,19 @@ void run(FitOptions o) {
     std::printf(" estimate %s, 95 %% %s to %s\n", m["estimate"].dump().c_str(), m["ci95"][0].dump().c_str(), m["ci95"][1].dump().c_str());
   }
   for (const auto& w : result.json["warnings"]) std::printf("  warning: %s\n", w.get<std::string>().c_str());
-  const auto& s = result.json["seed_scatter_at_optimum"];
-  std::printf("  Bg: measured %.3f %% (sd %.3f over repetitions), simulated %.3f %% (sd %.3f over %d seeds)\n",
-              s["bg_measured_mean_percent"].get<double>(), s["bg_measured_sd_percent"].get<double>(), s["bg_mean_percent"].get<double>(),
-              s["bg_seed_sd_percent"].get<double>(), spec.seeds);
-  std::printf("  wrote %s and %s\n", file.string().c_str(), (out_dir / ("fit_" + experiment.id + ".png")).string().c_str());
+  for (const ExperimentFit& part : result.experiments) {
+    const BgSpread simulated = [&] {
+      std::vector<double> bg;
+      for (const RunResult& r : part.best_runs) bg.push_back(r.bg_percent);
+      return bg_spread(bg);
+    }();
+    std::printf("  Bg%s%s: measured %.3f %% (sd %.3f over repetitions), simulated %.3f %% (sd %.3f over %d seeds)\n",
+                experiments.size() > 1 ? " of " : "", experiments.size() > 1 ? part.experiment.c_str() : "", part.targets.bg_mean_percent,
+                part.targets.bg_measured_sd_percent, simulated.mean_percent, simulated.stddev_percent, spec.seeds);
+  }
+  std::string wrote = file.string();
+  for (const std::string& f : figures) wrote += ", " + f;
+  std::printf("  wrote %s\n", wrote.c_str());
 }
 
 }  // namespace
@@ -208,7 +245,11 @@ void run(FitOptions o) {
 void add_fit_command(CLI::App& app) {
   auto o = std::make_shared<FitOptions>();
   CLI::App* cmd = app.add_subcommand("fit", "Fit model parameters to an experiment's measured curves and Bg (NLopt)");
-  cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a folder with measurements")->required();
+  cmd->add_option("--experiment", o->experiments,
+                  "experiment id under experiments/, or a folder with measurements; repeat it to fit several at once (one objective, "
+                  "the same seeds)")
+      ->required();
+  cmd->add_option("--name", o->name, "name of the result, fit_<name>.json (default: the experiment ids joined by _and_)");
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu)")
       ->capture_default_str()
@@ -234,7 +275,7 @@ void add_fit_command(CLI::App& app) {
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
-  cmd->add_option("--out", o->out, "folder of fit_<experiment>.json and its plot")->capture_default_str();
+  cmd->add_option("--out", o->out, "folder of fit_<name>.json and its plots")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result file on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->callback([o] { run(*o); });

@@ -215,10 +215,35 @@ void FitSpec::validate() const {
     throw std::invalid_argument("--global-algorithm '" + global_algorithm + "': unknown; expected one of " + known(global_algorithms()));
 }
 
+namespace {
+
+// The experiments' ids joined, the study's and the result file's name for a joint fit.
+std::string fit_name_of(const std::vector<Experiment>& experiments) {
+  std::string name;
+  for (const Experiment& e : experiments) name += (name.empty() ? "" : "_and_") + e.id;
+  return name;
+}
+
+}  // namespace
+
 FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress) {
+  return run_fit(database, std::vector<Experiment>{experiment}, spec, progress);
+}
+
+FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
+                  const std::function<void(const FitProgress&)>& progress) {
   spec.validate();
-  MeasuredTargets targets = measured_targets(experiment, spec.objective, static_cast<std::size_t>(spec.seeds));
+  if (experiments.empty()) throw std::invalid_argument("fit: no experiment given; expected --experiment ID (repeatable)");
+  for (std::size_t a = 0; a < experiments.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (experiments[a].id == experiments[b].id)
+        throw std::invalid_argument("--experiment " + experiments[a].id + " is given twice; each experiment enters the objective once");
+  const std::size_t n_exp = experiments.size();
+  const bool joint = n_exp > 1;
+  std::vector<MeasuredTargets> targets;
+  for (const Experiment& e : experiments) targets.push_back(measured_targets(e, spec.objective, static_cast<std::size_t>(spec.seeds)));
+  const std::string fit_name = fit_name_of(experiments);
   const auto start_time = std::chrono::steady_clock::now();
   const std::size_t n = spec.fit.size();
   std::vector<Bounds> bounds;
@@ -231,18 +256,30 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
     return p;
   };
 
-  nlohmann::ordered_json arguments = {{"experiment", experiment.id}, {"fit", spec.fit}, {"start", spec.start.to_json()},
+  std::vector<std::string> ids;
+  for (const Experiment& e : experiments) ids.push_back(e.id);
+  nlohmann::ordered_json arguments = {{"experiment", fit_name}, {"fit", spec.fit}, {"start", spec.start.to_json()},
                                       {"seeds", spec.seeds}, {"algorithm", spec.algorithm}, {"global", spec.global},
                                       {"max_evals", spec.max_evals}, {"objective", spec.objective.to_json()}};
+  if (joint) arguments["experiments"] = ids;
   RunDatabase db(database);
-  const std::int64_t study = db.begin_study("calibration", experiment.id, arguments);
+  const std::int64_t study = db.begin_study("calibration", fit_name, arguments);
 
-  const SeedEvaluator evaluator(database, experiment, spec);
+  // One evaluator per experiment; the same K seed pairs (common random numbers) in each.
+  std::vector<SeedEvaluator> evaluators;
+  evaluators.reserve(n_exp);
+  for (const Experiment& e : experiments) evaluators.emplace_back(database, e, spec);
   FitResult result;
-  result.targets = targets;
   struct Evaluated {
-    Residuals residuals;
-    SeedEvaluator::Point point;
+    Residuals residuals;                       // every experiment's, one after the other
+    std::vector<SeedEvaluator::Point> points;  // per experiment
+  };
+  // A joint fit names each residual after its experiment; one experiment keeps the plain names.
+  auto append = [&](Residuals& all, const Residuals& part, std::size_t e) {
+    for (std::size_t k = 0; k < part.values.size(); ++k) {
+      all.values.push_back(part.values[k]);
+      all.names.push_back(joint ? experiments[e].id + ": " + part.names[k] : part.names[k]);
+    }
   };
   std::map<std::vector<double>, Evaluated> memo;
   double best_objective = HUGE_VAL;
@@ -253,15 +290,19 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   auto evaluate = [&](const ModelParameters& p, const std::string& role) -> const Evaluated& {
     const std::vector<double> key = memo_key(p);
     if (auto it = memo.find(key); it != memo.end()) return it->second;
-    SeedEvaluator::Point point = evaluator.evaluate(p);
-    result.runs_simulated += point.simulated;
-    result.runs_reused += point.reused;
-    for (std::int64_t id : point.run_ids) {
-      db.link_study_run(study, id, role);
-      all_runs.push_back(id);
+    Evaluated out;
+    for (std::size_t e = 0; e < n_exp; ++e) {
+      SeedEvaluator::Point point = evaluators[e].evaluate(p);
+      result.runs_simulated += point.simulated;
+      result.runs_reused += point.reused;
+      for (std::int64_t id : point.run_ids) {
+        db.link_study_run(study, id, role);
+        all_runs.push_back(id);
+      }
+      append(out.residuals, residuals(targets[e], spec.objective, point.runs), e);
+      out.points.push_back(std::move(point));
     }
-    Residuals r = residuals(targets, spec.objective, point.runs);
-    return memo.emplace(key, Evaluated{std::move(r), std::move(point)}).first->second;
+    return memo.emplace(key, std::move(out)).first->second;
   };
 
   auto objective = [&](const std::vector<double>& x) {
@@ -287,17 +328,21 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   } thunk{objective};
   auto nlopt_objective = [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Thunk*>(data)->f(x); };
 
-  // The start point's seeds, simulated first, give the seed scatter pooled into the residual scales.
+  // The start point's seeds, simulated first, give the seed scatter pooled into the residual scales
+  // (each experiment's with its own).
   {
-    SeedEvaluator::Point first = evaluator.evaluate(spec.start);
-    result.runs_simulated += first.simulated;
-    result.runs_reused += first.reused;
-    for (std::int64_t id : first.run_ids) db.link_study_run(study, id, "start"), all_runs.push_back(id);
-    pool_with_seed_scatter(targets, spec.objective, first.runs);
-    result.targets = targets;
-    Residuals r = residuals(targets, spec.objective, first.runs);
-    best_objective = r.sum_of_squares();
-    memo.emplace(memo_key(spec.start), Evaluated{std::move(r), std::move(first)});
+    Evaluated first;
+    for (std::size_t e = 0; e < n_exp; ++e) {
+      SeedEvaluator::Point point = evaluators[e].evaluate(spec.start);
+      result.runs_simulated += point.simulated;
+      result.runs_reused += point.reused;
+      for (std::int64_t id : point.run_ids) db.link_study_run(study, id, "start"), all_runs.push_back(id);
+      pool_with_seed_scatter(targets[e], spec.objective, point.runs);
+      append(first.residuals, residuals(targets[e], spec.objective, point.runs), e);
+      first.points.push_back(std::move(point));
+    }
+    best_objective = first.residuals.sum_of_squares();
+    memo.emplace(memo_key(spec.start), std::move(first));
   }
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -390,8 +435,11 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   }
   cov *= scale;
 
-  // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known.
-  const double t_quantile = gsl_cdf_tdist_Pinv(0.975, targets.degrees_of_freedom());
+  // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known (in a
+  // joint fit each experiment's scales from its own; the fewest set the quantile).
+  double scale_dof = HUGE_VAL;
+  for (const MeasuredTargets& t : targets) scale_dof = std::min(scale_dof, t.degrees_of_freedom());
+  const double t_quantile = gsl_cdf_tdist_Pinv(0.975, scale_dof);
   nlohmann::ordered_json parameters;
   std::vector<std::string> warnings;
   std::vector<double> stderrs(n, HUGE_VAL);
@@ -439,26 +487,41 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
     correlation.push_back(row);
   }
 
-  // Seed scatter at the optimum beside the experimental scatter.
-  std::vector<double> bg_seeds;
-  for (const RunResult& r : at_best.point.runs) bg_seeds.push_back(r.bg_percent);
-  const BgSpread bg_at_optimum = bg_spread(bg_seeds);
-  const double bg_seed_mean = bg_at_optimum.mean_percent, bg_seed_sd = bg_at_optimum.stddev_percent;
-  nlohmann::ordered_json level_scatter = nlohmann::ordered_json::array();
-  for (std::size_t l = 0; l < targets.levels_N.size(); ++l) {
-    std::vector<double> u;
-    for (const RunResult& r : at_best.point.runs) u.push_back(simulated_compression_at(r, targets.levels_N[l]));
-    const double mean = std::accumulate(u.begin(), u.end(), 0.0) / double(u.size());
-    double var = 0.0;
-    for (double v : u) var += (v - mean) * (v - mean);
-    level_scatter.push_back({{"force_kN", targets.levels_N[l] / 1e3},
-                             {"simulated_mean_mm", 1e3 * mean},
-                             {"simulated_seed_sd_mm", u.size() > 1 ? 1e3 * std::sqrt(var / double(u.size() - 1)) : 0.0},
-                             {"measured_mean_mm", 1e3 * targets.compression_mean_m[l]},
-                             {"measured_sd_mm", 1e3 * targets.compression_measured_sd_m[l]},
-                             {"sd_used_mm", 1e3 * targets.compression_sd_m[l]}});
+  // Seed scatter at the optimum beside the experimental scatter, per experiment.
+  std::vector<std::int64_t> best_ids;
+  std::vector<nlohmann::ordered_json> by_experiment;
+  for (std::size_t e = 0; e < n_exp; ++e) {
+    const SeedEvaluator::Point& point = at_best.points[e];
+    const MeasuredTargets& t = targets[e];
+    std::vector<double> bg_seeds;
+    for (const RunResult& r : point.runs) bg_seeds.push_back(r.bg_percent);
+    const BgSpread bg_at_optimum = bg_spread(bg_seeds);
+    nlohmann::ordered_json level_scatter = nlohmann::ordered_json::array();
+    for (std::size_t l = 0; l < t.levels_N.size(); ++l) {
+      std::vector<double> u;
+      for (const RunResult& r : point.runs) u.push_back(simulated_compression_at(r, t.levels_N[l]));
+      const double mean = std::accumulate(u.begin(), u.end(), 0.0) / double(u.size());
+      double var = 0.0;
+      for (double v : u) var += (v - mean) * (v - mean);
+      level_scatter.push_back({{"force_kN", t.levels_N[l] / 1e3},
+                               {"simulated_mean_mm", 1e3 * mean},
+                               {"simulated_seed_sd_mm", u.size() > 1 ? 1e3 * std::sqrt(var / double(u.size() - 1)) : 0.0},
+                               {"measured_mean_mm", 1e3 * t.compression_mean_m[l]},
+                               {"measured_sd_mm", 1e3 * t.compression_measured_sd_m[l]},
+                               {"sd_used_mm", 1e3 * t.compression_sd_m[l]}});
+    }
+    nlohmann::ordered_json block;
+    block["experiment"] = experiments[e].id;
+    block["seed_scatter_at_optimum"] = {{"bg_mean_percent", bg_at_optimum.mean_percent}, {"bg_seed_sd_percent", bg_at_optimum.stddev_percent},
+                                        {"bg_measured_mean_percent", t.bg_mean_percent},
+                                        {"bg_measured_sd_percent", t.bg_measured_sd_percent},
+                                        {"bg_sd_used_percent", t.bg_sd_percent}, {"levels", level_scatter}};
+    block["measured"] = t.to_json();
+    block["optimum_run_ids"] = point.run_ids;
+    best_ids.insert(best_ids.end(), point.run_ids.begin(), point.run_ids.end());
+    by_experiment.push_back(std::move(block));
+    result.experiments.push_back({experiments[e].id, t, point.runs});
   }
-  std::vector<std::int64_t> best_ids = at_best.point.run_ids;
   std::sort(all_runs.begin(), all_runs.end());
   all_runs.erase(std::unique(all_runs.begin(), all_runs.end()), all_runs.end());
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -467,12 +530,13 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   for (std::size_t k = 0; k < at_best.residuals.values.size(); ++k)
     residual_json.push_back({{"name", at_best.residuals.names[k]}, {"value", at_best.residuals.values[k]}});
   nlohmann::ordered_json out;
-  out["experiment"] = experiment.id;
+  out["experiment"] = fit_name;
+  if (joint) out["experiments"] = ids;
   out["parameters"] = parameters;
   out["fitted"] = spec.fit;
   out["correlation"] = {{"names", spec.fit}, {"matrix", correlation}};
   out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by central differences with steps of " +
-                              number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(targets.degrees_of_freedom()) + ") se = +- " +
+                              number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
                               number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds";
   out["warnings"] = warnings;
   out["objective"] = chi2;
@@ -484,10 +548,8 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   out["runs_reused"] = result.runs_reused;
   out["seeds"] = {{"count", spec.seeds}, {"packing", nlohmann::ordered_json::array()}, {"strength", nlohmann::ordered_json::array()}};
   for (int k = 1; k <= spec.seeds; ++k) out["seeds"]["packing"].push_back(k), out["seeds"]["strength"].push_back(k);
-  out["seed_scatter_at_optimum"] = {{"bg_mean_percent", bg_seed_mean}, {"bg_seed_sd_percent", bg_seed_sd},
-                                    {"bg_measured_mean_percent", targets.bg_mean_percent},
-                                    {"bg_measured_sd_percent", targets.bg_measured_sd_percent},
-                                    {"bg_sd_used_percent", targets.bg_sd_percent}, {"levels", level_scatter}};
+  // One experiment: its scatter and measurements at the top level (as ever); several: one block each.
+  if (!joint) out["seed_scatter_at_optimum"] = by_experiment[0]["seed_scatter_at_optimum"];
   out["algorithm"] = spec.global ? spec.global_algorithm + " then " + spec.algorithm : spec.algorithm;
   out["max_evals"] = spec.max_evals;
   nlohmann::ordered_json bounds_json;
@@ -495,7 +557,10 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
   out["bounds"] = bounds_json;
   out["start"] = spec.start.to_json();
   out["objective_definition"] = spec.objective.to_json();
-  out["measured"] = targets.to_json();
+  if (joint)
+    out["by_experiment"] = by_experiment;
+  else
+    out["measured"] = by_experiment[0]["measured"];
   out["optimum_run_ids"] = best_ids;
   out["optimum_run_keys"] = db.simulation_keys(best_ids);
   out["run_ids"] = all_runs;  // ids of `database`; the keys find the same runs in any database
@@ -512,7 +577,8 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
 
   result.json = out;
   result.best = best;
-  result.best_runs = at_best.point.runs;
+  result.targets = result.experiments.front().targets;
+  result.best_runs = result.experiments.front().best_runs;
   return result;
 }
 

@@ -58,15 +58,29 @@ struct FitProgress {
   std::string stage;
 };
 
+// One experiment's part of a fit: its targets (scales pooled with its own seed scatter) and its K
+// seeds at the optimum.
+struct ExperimentFit {
+  std::string experiment;
+  MeasuredTargets targets;
+  std::vector<RunResult> best_runs;
+};
+
 struct FitResult {
   nlohmann::ordered_json json;  // the result file (README, "fit result file")
   ModelParameters best;
-  std::vector<RunResult> best_runs;  // the K seeds at the optimum
-  MeasuredTargets targets;
+  std::vector<ExperimentFit> experiments;  // in the order given
+  std::vector<RunResult> best_runs;  // the first experiment's K seeds at the optimum
+  MeasuredTargets targets;           // the first experiment's
   int evaluations = 0, runs_simulated = 0, runs_reused = 0;
 };
 
 FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
+                  const std::function<void(const FitProgress&)>& progress = {});
+// A joint fit: one objective, the residuals of every experiment one after the other (each scaled by
+// its own repetitions and seed scatter), the same K seed pairs in each; what one load level cannot
+// pin (Cw) two may. The study and the result are named after the ids joined by "_and_".
+FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress = {});
 
 // The K seed pairs (k, k), k = 1..K, of one parameter point: the fit's common random numbers,

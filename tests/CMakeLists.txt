@@ -190,6 +190,12 @@ add_test(NAME cli.fit_rejects_unknown_procedure
   COMMAND ${expect} 1 "--procedure 'staged': unknown; expected joint or paper" ${cli} fit --experiment ${handmade} --procedure staged --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_paper_rejects_fit_list
   COMMAND ${expect} 1 "--procedure paper fits E_GPa, then sigma_w_MPa and cw" ${cli} fit --experiment ${handmade} --procedure paper --fit E --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_the_same_experiment_twice
+  COMMAND ${expect} 1 "experiment handmade_lab is given twice" ${cli} fit --experiment ${handmade} --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_paper_rejects_several_experiments
+  COMMAND ${expect} 1 "--procedure paper fits one experiment" ${cli} fit --experiment ${handmade} --experiment ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush --procedure paper --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_unsafe_name
+  COMMAND ${expect} 1 "--name '../x'.*expected 1 to 100 characters" ${cli} fit --experiment ${handmade} --name ../x --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_paper_rejects_initial_part_beyond_pmax
   COMMAND ${expect} 1 "--initial-part-kN 90: expected a force between the preload" ${cli} fit --experiment ${handmade} --procedure paper --initial-part-kN 90 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.simulate_rejects_other_model

@@ -163,3 +163,50 @@ TEST_CASE("a fit refuses bad input before any simulation", "[fit]") {
   CHECK_THROWS_WITH(no_seeds.validate(), Catch::Contains("--seeds 0"));
   CHECK_FALSE(fs::exists(dir / "cache"));  // nothing was simulated
 }
+
+TEST_CASE("a joint fit adds the experiments' residuals and their information", "[fit][slow]") {
+  // The same measurements under two ids: the joint objective is each one's residuals twice, so at
+  // the same point the objective doubles and J^T J doubles, and each standard error shrinks by
+  // sqrt(2) times the ratio of the chi2/dof scales (which may only widen an interval).
+  const fs::path dir = scratch("joint");
+  const ugm::Experiment a = mini_crush_data(dir);
+  ugm::Experiment b = a;
+  b.id = a.id + "_again";
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa", "sigma_w_MPa"};
+  spec.seeds = 2;
+  spec.max_evals = 0;  // the start point's uncertainty only: both fits stand at the same point
+  spec.run.cache_dir = dir / "cache";
+  spec.run.preparation = ugm::PreparationSpec::legacy();
+  const ugm::FitResult single = ugm::run_fit(dir / "runs.sqlite", a, spec);
+  const ugm::FitResult joint = ugm::run_fit(dir / "runs.sqlite", std::vector<ugm::Experiment>{a, b}, spec);
+
+  CHECK(joint.json["experiment"] == a.id + "_and_" + b.id);
+  CHECK(joint.json["experiments"].size() == 2);
+  REQUIRE(joint.json["by_experiment"].size() == 2);
+  CHECK_FALSE(joint.json.contains("measured"));  // per experiment only, never one experiment's as the whole
+  REQUIRE(joint.experiments.size() == 2);
+  CHECK(joint.experiments[1].experiment == b.id);
+  const auto& rs = single.json["residuals"];
+  const auto& rj = joint.json["residuals"];
+  REQUIRE(rj.size() == 2 * rs.size());
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    CHECK(rj[k]["name"].get<std::string>() == a.id + ": " + rs[k]["name"].get<std::string>());
+    CHECK(rj[k + rs.size()]["name"].get<std::string>() == b.id + ": " + rs[k]["name"].get<std::string>());
+    CHECK(rj[k]["value"].get<double>() == rs[k]["value"].get<double>());
+    CHECK(rj[k + rs.size()]["value"].get<double>() == rs[k]["value"].get<double>());
+  }
+  CHECK(joint.json["objective"].get<double>() == Approx(2.0 * single.json["objective"].get<double>()));
+  const double scale_single = std::max(1.0, single.json["chi2_per_dof"].get<double>());
+  const double scale_joint = std::max(1.0, joint.json["chi2_per_dof"].get<double>());
+  for (const char* name : {"E_GPa", "sigma_w_MPa"}) {
+    INFO(name << ": single " << single.json["parameters"][name].dump() << ", joint " << joint.json["parameters"][name].dump());
+    REQUIRE(single.json["parameters"][name]["stderr"].is_number());
+    REQUIRE(joint.json["parameters"][name]["stderr"].is_number());
+    CHECK(joint.json["parameters"][name]["stderr"].get<double>() ==
+          Approx(single.json["parameters"][name]["stderr"].get<double>() / std::sqrt(2.0) * std::sqrt(scale_joint / scale_single)));
+  }
+  // Every run of the joint fit's optimum was recorded once per experiment and seed.
+  CHECK(joint.json["optimum_run_ids"].size() == 4);
+  CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", std::vector<ugm::Experiment>{a, a}, spec), Catch::Contains("given twice"));
+}
