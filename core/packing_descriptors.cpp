@@ -9,25 +9,36 @@
 
 namespace ugm {
 
+SurfaceColumn surface_column_of(double x, double y) {
+  return {static_cast<long>(std::floor(x / surface_column_width_m)), static_cast<long>(std::floor(y / surface_column_width_m))};
+}
+
+std::map<SurfaceColumn, double> column_tops(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+                                            const std::vector<double>& radius) {
+  std::map<SurfaceColumn, double> tops;
+  for (std::size_t i = 0; i < radius.size(); ++i) {
+    auto [it, fresh] = tops.emplace(surface_column_of(x[i], y[i]), z[i] + radius[i]);
+    if (!fresh) it->second = std::max(it->second, z[i] + radius[i]);
+  }
+  return tops;
+}
+
+double median_surface(const std::map<SurfaceColumn, double>& column_top) {
+  std::vector<double> tops;
+  for (const auto& [column, top] : column_top) tops.push_back(top);
+  if (tops.empty()) return 0.0;
+  std::sort(tops.begin(), tops.end());
+  const std::size_t m = tops.size();
+  return m % 2 ? tops[m / 2] : 0.5 * (tops[m / 2 - 1] + tops[m / 2]);
+}
+
 PackingDescriptors describe_packing(const Packing& p) {
   PackingDescriptors d;
   const std::size_t n = p.radius_m.size();
   if (n == 0) return d;
-  std::map<std::pair<long, long>, double> column_top;
   double highest = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double top = p.z_m[i] + p.radius_m[i];
-    const std::pair<long, long> column{static_cast<long>(std::floor(p.x_m[i] / surface_column_width_m)),
-                                       static_cast<long>(std::floor(p.y_m[i] / surface_column_width_m))};
-    auto [it, fresh] = column_top.emplace(column, top);
-    if (!fresh) it->second = std::max(it->second, top);
-    highest = std::max(highest, top);
-  }
-  std::vector<double> tops;
-  for (const auto& [column, top] : column_top) tops.push_back(top);
-  std::sort(tops.begin(), tops.end());
-  const std::size_t m = tops.size();
-  d.median_surface_m = m % 2 ? tops[m / 2] : 0.5 * (tops[m / 2 - 1] + tops[m / 2]);
+  for (std::size_t i = 0; i < n; ++i) highest = std::max(highest, p.z_m[i] + p.radius_m[i]);
+  d.median_surface_m = median_surface(column_tops(p.x_m, p.y_m, p.z_m, p.radius_m));
   d.top_protrusion_m = highest - d.median_surface_m;
 
   // Sweep in z: a pair can only touch within r_i + r_max.
