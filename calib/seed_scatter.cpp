@@ -7,6 +7,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <gsl/gsl_statistics_double.h>
+
 #include "calib/curve_scatter.hpp"
 #include "calib/measured_band.hpp"
 #include "core/packing_descriptors.hpp"
@@ -40,18 +42,9 @@ nlohmann::ordered_json deviation_json(const std::vector<LoadingCurve>& curves, d
   return {{"median_percent", 100.0 * d->median}, {"min_percent", 100.0 * d->min}, {"max_percent", 100.0 * d->max}, {"triples", d->triples}};
 }
 
-// Pearson correlation; none when either side does not vary.
 nlohmann::ordered_json correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  const std::size_t n = a.size();
-  if (n < 3 || b.size() != n) return nullptr;
-  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / double(n), mb = std::accumulate(b.begin(), b.end(), 0.0) / double(n);
-  double sab = 0.0, saa = 0.0, sbb = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
-  // A descriptor of one packing read over several strength seeds differs between them only in its
-  // last bits (the porosity at the preload, say): that is not variation, and its rounding gave |r| > 1.
-  auto varies = [n](double ss, double mean) { return std::sqrt(ss / double(n)) > 1e-9 * std::abs(mean) && ss > 0.0; };
-  if (!varies(saa, ma) || !varies(sbb, mb) || !std::isfinite(sab)) return nullptr;
-  return std::clamp(sab / std::sqrt(saa * sbb), -1.0, 1.0);
+  const std::optional<double> r = correlation_over_seeds(a, b);
+  return r ? nlohmann::ordered_json(*r) : nlohmann::ordered_json(nullptr);
 }
 
 // Per seed, how its specimen was prepared and what it did, and how each descriptor goes with the
@@ -117,6 +110,20 @@ void ScatterSpec::validate() const {
     throw std::invalid_argument("--vary '" + vary + "': expected strength, packing or both");
   for (double m : m_values)
     if (!(m > 0.0 && std::isfinite(m))) throw std::invalid_argument("--m " + number_text(m) + ": expected a Weibull modulus > 0");
+}
+
+std::optional<double> correlation_over_seeds(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::size_t n = a.size();
+  if (n < 3 || b.size() != n) return std::nullopt;
+  auto varies = [n](const std::vector<double>& v) {
+    const double mean = gsl_stats_mean(v.data(), 1, n);
+    const double sd = gsl_stats_sd_m(v.data(), 1, n, mean);
+    return std::isfinite(sd) && sd > 0.0 && sd > 1e-9 * std::abs(mean);
+  };
+  if (!varies(a) || !varies(b)) return std::nullopt;
+  const double r = gsl_stats_correlation(a.data(), 1, b.data(), 1, n);
+  if (!std::isfinite(r)) return std::nullopt;
+  return std::clamp(r, -1.0, 1.0);  // rounding may step just outside
 }
 
 std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds) {

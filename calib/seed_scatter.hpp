@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct ScatterSpec {
 };
 
 std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds);
+
+// Pearson correlation of a per-seed descriptor with an outcome over the seeds; none with fewer than
+// 3 seeds or when either side does not vary (a descriptor of one packing read over several strength
+// seeds differs only in its last bits, relative 1e-9: that is not variation).
+std::optional<double> correlation_over_seeds(const std::vector<double>& a, const std::vector<double>& b);
 
 struct ScatterStudy {
   nlohmann::ordered_json json;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "calib/curve_scatter.hpp"
+#include "calib/seed_scatter.hpp"
 #include "core/experiment.hpp"
 #include "core/packing_descriptors.hpp"
 #include "core/packing_store.hpp"
@@ -56,6 +57,21 @@ TEST_CASE("curves k u^2 with k 0.8, 1 and 1.2 deviate from their mean by 20 %", 
   CHECK(triples->max == Approx(0.2).epsilon(1e-9));
   CHECK(triples->min < triples->max);
   CHECK_FALSE(ugm::largest_deviation_from_mean({parabola(1e6, 1e-3), parabola(1e6, 1e-3)}, pmax));
+}
+
+TEST_CASE("a descriptor's correlation with an outcome over seeds: Pearson's, none where a side does not vary", "[scatter]") {
+  const std::vector<double> u{1.0, 2.0, 3.0, 4.0};
+  CHECK(*ugm::correlation_over_seeds(u, {3.0, 5.0, 7.0, 9.0}) == Approx(1.0));
+  CHECK(*ugm::correlation_over_seeds(u, {4.0, 3.0, 2.0, 1.0}) == Approx(-1.0));
+  // (1,2,3,4) against (1,3,2,4): covariance 1, variances 1.25 each, r = 0.8
+  CHECK(*ugm::correlation_over_seeds(u, {1.0, 3.0, 2.0, 4.0}) == Approx(0.8));
+  // one packing read over four strength seeds: its porosity differs in the last bits only
+  const double phi = 0.4401234567;
+  const std::vector<double> same_packing{phi, std::nextafter(phi, 1.0), phi, std::nextafter(phi, 0.0)};
+  CHECK_FALSE(ugm::correlation_over_seeds(same_packing, u).has_value());
+  CHECK_FALSE(ugm::correlation_over_seeds(u, {2.0, 2.0, 2.0, 2.0}).has_value());
+  CHECK_FALSE(ugm::correlation_over_seeds({1.0, 2.0}, {1.0, 2.0}).has_value());  // two seeds say nothing
+  CHECK_FALSE(ugm::correlation_over_seeds(u, {1.0, 2.0, 3.0}).has_value());
 }
 
 TEST_CASE("a sphere resting on a square layer stands out by its height above the layer", "[scatter][packing]") {
