@@ -101,6 +101,12 @@ void DemSystem::set_friction(double particle_friction, double wall_friction) {
   wall_tangential_ = TangentialLaw(material_.poisson_ratio, wall_friction);
 }
 
+void DemSystem::set_skin(double skin_m) {
+  if (!(skin_m > 0.0)) throw std::invalid_argument("DemSystem: Verlet skin must be positive");
+  skin_m_ = skin_m;
+  rebuild_neighbours();
+}
+
 void DemSystem::rebuild_neighbours() {
   const std::vector<CandidatePair> candidates = find_candidate_pairs(particles_, skin_m_);
   std::vector<PairContact> rebuilt;

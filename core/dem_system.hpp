@@ -9,6 +9,7 @@
 // Forces are computed per contact into the contact's own record, then summed onto particles in a
 // fixed order, so a run is bit-identical for any number of OpenMP threads (STYLE.md).
 
+#include <algorithm>
 #include <Eigen/Core>
 
 #include <array>
@@ -54,6 +55,10 @@ struct WallForces {
   int head_contacts = 0;
 };
 
+// The skin of a packing that creeps (settling at the real law, a test under load): a quarter of the
+// smallest diameter, at most 1 mm.
+inline double creeping_skin_m(double smallest_diameter_m) { return std::min(1e-3, 0.25 * smallest_diameter_m); }
+
 class DemSystem {
  public:
   DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m);
@@ -71,6 +76,10 @@ class DemSystem {
   double law_scale() const { return law_scale_; }
   void set_friction(double particle_friction, double wall_friction);
   void set_local_damping(double zeta) { material_.local_damping = zeta; }
+  // The Verlet skin (a pair is a candidate within r_i + r_j + skin): wide while particles fall,
+  // narrow once they creep. An open candidate adds exact zeros to the forces and carries no history,
+  // so the skin changes what a step costs, never what it computes.
+  void set_skin(double skin_m);
 
   void step(double dt_s);
 

@@ -162,7 +162,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   material.wall_friction = parameters.mu_wall;
   Mould mould{spec.mould_radius_m, 1e9, 0.0, false};
   const double d_min = 2.0 * *std::min_element(packing.radius_m.begin(), packing.radius_m.end());
-  DemSystem system(std::move(particles), material, mould, std::min(1e-3, 0.25 * d_min));
+  DemSystem system(std::move(particles), material, mould, creeping_skin_m(d_min));
 
   const ModelRegistry registry = builtin_model_registry();
   const WeibullFailure failure({units::MPa_to_Pa(parameters.sigma_w_MPa), parameters.m});

@@ -318,6 +318,10 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   }
   const StepHook plate_hook = plate_hook_of(d);
   if (d.plate) steps += relax(*system, material, 0.05, max_deposition_time_s, progress, 1000000, settled_speed_m_per_s, plate_hook);
+  // The spheres only creep from here on: a narrow skin makes each step several times cheaper for a
+  // graded specimen (its 2 mm spheres had about four times the candidates they touch) and changes
+  // no result (DemSystem::set_skin).
+  system->set_skin(creeping_skin_m(d_min));
   // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
   // full stiffness at once.
   // Each stage releases the energy of the softer stage's overlaps: settle it with the static

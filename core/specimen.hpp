@@ -29,7 +29,8 @@ using SizeSource = std::variant<EqualSpheres, VolumeGradation>;
 // defaults are packing-v2's single pour (`legacy()`), which is also what an absent field of a record
 // means; `laboratory()` is the laboratory-like preparation of packing-v3 that the ablation chose
 // (results/specimen-scatter.md) and a run's default (RunOptions): 4 layers, a 2.5 kPa levelling plate
-// (19.6 N over the 100 mm mould: a 2 kg cover plate), settled to 0.1 mm/s RMS before hand-over,
+// (19.6 N over the 100 mm mould: a 2 kg cover plate), settled towards 0.1 mm/s RMS before hand-over
+// (until the RMS speed stops falling: a few rattlers leave single-size specimens at 1-10 mm/s),
 // mu_dep tuned to within 0.002 of the target porosity, the top struck off at a quarter of the
 // largest diameter.
 struct PreparationSpec {

@@ -27,7 +27,7 @@ legacy="--layers 1 --strike-off 0 --levelling-plate-kPa 0 --handover-rms-speed-m
 # name | what changes | scatter options
 rows=(
   "packing-v2|packing-v2 (the default before issue 14): one pour, porosity to the highest sphere top, within 0.0075|$legacy"
-  "laboratory|laboratory-like (packing-v3, the default): 4 layers, top struck off at 0.25 d_max, 2.5 kPa levelling plate (19.6 N), settled to 0.1 mm/s, porosity within 0.002|"
+  "laboratory|laboratory-like (packing-v3, the default): 4 layers, top struck off at 0.25 d_max, 2.5 kPa levelling plate (19.6 N), settled towards 0.1 mm/s (rattlers: 1-10 mm/s), porosity within 0.002|"
   "tolerance-0.0075|laboratory, but the porosity tuned to within 0.0075 only (as packing-v2)|--porosity-tolerance 0.0075"
   "no-strike-off|laboratory, but the top not struck off|--strike-off 0"
   "strike-off-0.2|laboratory, but struck off at 0.2 d_max|--strike-off 0.2"
