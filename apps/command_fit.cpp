@@ -274,6 +274,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--max-evals", o->spec.max_evals, "most objective evaluations (each K simulations)")->capture_default_str();
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
+  add_preparation_options(*cmd, o->spec.run.preparation);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of fit_<name>.json and its plots")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result file on stdout");

@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include "apps/commands.hpp"
 #include "apps/model_options.hpp"
@@ -20,6 +22,7 @@
 #include "core/atomic_file.hpp"
 #include "core/safe_file_stem.hpp"
 #include "core/build_version.hpp"
+#include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
 
@@ -76,6 +79,15 @@ void draw_validation(const Experiment& e, const ExperimentValidation& v, const s
   draw(figure, dir);
 }
 
+// The preparation a fit file records (none before issue 14: those fits are packing-v2's).
+std::optional<nlohmann::json> recorded_preparation(const std::filesystem::path& fit_file) {
+  std::ifstream in(fit_file);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  if (!j.contains("preparation")) return preparation_json(PreparationSpec::legacy());
+  return j["preparation"];
+}
+
 void run(const ValidateOptions& o) {
   // Everything is read and checked before the first simulation.
   ValidationSpec spec = o.spec;
@@ -83,6 +95,13 @@ void run(const ValidateOptions& o) {
   spec.validate();
   const ModelParameters parameters = parameters_from_fit_file(o.params);
   const ParameterUncertainty uncertainty = parameter_uncertainty_from_fit_file(o.params);
+  // Parameters hold for the specimens they were fitted on: say so when these are prepared otherwise.
+  if (const std::optional<nlohmann::json> fitted_on = recorded_preparation(o.params)) {
+    const nlohmann::json here = preparation_json(spec.run.preparation);
+    if (*fitted_on != here)
+      std::cerr << "warning: " << o.params << " was fitted on specimens prepared as " << fitted_on->dump() << "; validating on "
+                << here.dump() << " (give the fit's preparation options to validate on its specimens)\n";
+  }
   std::vector<Experiment> experiments;
   for (const auto& id : o.experiments) {
     experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
@@ -187,6 +206,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_flag("--no-propagate", o->no_propagate, "skip the +1 se runs that carry the fit's parameter uncertainty into the verdict");
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
+  add_preparation_options(*cmd, o->spec.run.preparation);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of the validation file and plots")->capture_default_str();
   cmd->add_option("--name", o->name, "file stem: <name>.json, <name>_<experiment>.png")->capture_default_str();

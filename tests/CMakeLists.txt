@@ -202,6 +202,11 @@ add_test(NAME cli.simulate_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} simulate --experiment ${mini} --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME validate.repeat_simulates_nothing
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush ${CMAKE_CURRENT_BINARY_DIR}/validate_work)
+# A fit file from before issue 14 was fitted on packing-v2 specimens: validating on the default
+# (laboratory-like) ones says so before anything runs (here the unwritable --out stops it there).
+add_test(NAME cli.validate_warns_of_another_preparation
+  COMMAND ${expect} 1 "warning: .*fit_handmade.json was fitted on specimens prepared as .*\"layers\":1.*validating on .*\"layers\":4"
+          ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
 add_test(NAME cli.validate_rejects_zero_seeds
   COMMAND ${expect} 1 "--seeds 0: expected K >= 1" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --seeds 0 --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
 add_test(NAME cli.validate_rejects_no_measurements
