@@ -102,6 +102,10 @@ void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
                  "tune mu_dep until the porosity lies within this of the target")
       ->check(CLI::Range(5e-4, 0.05))
       ->capture_default_str();
+  cmd.add_option("--stiffening-steps", preparation.stiffening_steps,
+                 "each stiffening stage and last relaxation of the deposition runs until at rest, its RMS speed stops falling, or this many steps")
+      ->check(CLI::Range(100, 1000000))
+      ->capture_default_str();
   cmd.add_option("--strike-off", preparation.strike_off_fraction_of_largest_diameter,
                  "move the spheres whose top stands more than this fraction of the largest diameter above the median surface into the hollows; 0: none")
       ->check(CLI::Range(0.0, 1.0))

@@ -103,6 +103,7 @@ nlohmann::ordered_json preparation_json(const PreparationSpec& p) {
   if (p.fixed_deposition_friction > 0.0) j["fixed_deposition_friction"] = p.fixed_deposition_friction;
   if (p.porosity_tolerance != PreparationSpec::legacy().porosity_tolerance) j["porosity_tolerance"] = p.porosity_tolerance;
   if (p.strike_off_fraction_of_largest_diameter > 0.0) j["strike_off_fraction_of_largest_diameter"] = p.strike_off_fraction_of_largest_diameter;
+  if (p.stiffening_steps != PreparationSpec::legacy().stiffening_steps) j["stiffening_steps"] = p.stiffening_steps;
   return j;
 }
 
@@ -119,9 +120,10 @@ PreparationSpec preparation_from_json(const nlohmann::json& j, const std::string
     else if (key == "handover_rms_speed_m_per_s") p.handover_rms_speed_m_per_s = value.get<double>();
     else if (key == "porosity_tolerance") p.porosity_tolerance = value.get<double>();
     else if (key == "strike_off_fraction_of_largest_diameter") p.strike_off_fraction_of_largest_diameter = value.get<double>();
+    else if (key == "stiffening_steps" && value.is_number_integer()) p.stiffening_steps = value.get<int>();
     else
       throw std::invalid_argument(where + ": unknown or mistyped preparation field '" + key +
-                                  "'; expected layers (an integer), levelling_plate_kPa, levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction, porosity_tolerance, strike_off_fraction_of_largest_diameter");
+                                  "'; expected layers (an integer), levelling_plate_kPa, levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction, porosity_tolerance, strike_off_fraction_of_largest_diameter, stiffening_steps (an integer)");
   }
   p.validate();
   return p;

@@ -45,8 +45,6 @@ constexpr double max_deposition_time_s = 3.0;
 constexpr int strike_off_passes = 3;
 constexpr double porosity_noise_per_sqrt_particle = 0.04;  // strike off, settle, look again
 constexpr double deposition_friction_max = 0.7;
-// Each stiffening stage only has to take up the overlaps of the softer one: a few thousand steps.
-constexpr std::uint64_t stiffening_step_limit = 2500;
 // The hand-over settle: a limit that a packing meeting no criterion still ends in (about 0.9 s
 // of the real law for 13 mm spheres).
 constexpr double handover_time_limit_s = 1.0;
@@ -317,6 +315,9 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
     system->mould().head_z_m = highest_top(system->particles()) + insertion_gap_m;
   }
   const StepHook plate_hook = plate_hook_of(d);
+  // Until at rest, or the RMS speed stops falling (a window of 5000 steps: never within packing-v2's
+  // and v3's 2500), or the preparation's limit.
+  const std::uint64_t stiffening_steps = static_cast<std::uint64_t>(prep.stiffening_steps);
   if (d.plate) steps += relax(*system, material, 0.05, max_deposition_time_s, progress, 1000000, settled_speed_m_per_s, plate_hook);
   // The spheres only creep from here on: a narrow skin makes each step several times cheaper for a
   // graded specimen (its 2 mm spheres had about four times the candidates they touch) and changes
@@ -329,7 +330,7 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   system->set_local_damping(stiffening_damping);
   for (double scale : {1e-3, 1e-2, 1e-1, 1.0}) {
     system->set_law_scale(scale);
-    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   }
   if (d.plate && prep.bedding_load_N > 0.0) {
     // Bedding in: the load rises to the bedding load over a few thousand steps, is held until the
@@ -345,18 +346,18 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
     steps += relax(*system, material, 0.0, 0.5, progress, bedding_hold_step_limit, settled_speed_m_per_s, plate_hook);
     d.bedded_surface_m = system->mould().head_z_m;
     d.plate->load_N = plate_weight;
-    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   }
   material.friction = spec.friction;
   material.wall_friction = spec.wall_friction;
   system->set_friction(spec.friction, spec.wall_friction);
-  steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
+  steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   // The loading starts from positions alone (as read back from the packing file), so the state
   // handed over must carry no history: forget it and let the contacts find their loading-curve
   // overlaps, twice, until what is left is below the reversible limit.
   for (int pass = 0; pass < 2; ++pass) {
     system->forget_contact_histories();
-    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_step_limit, settled_speed_m_per_s, plate_hook);
+    steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   }
   d.material = material;
   d.system = std::move(system);
@@ -407,6 +408,8 @@ void PreparationSpec::validate() const {
     refuse("porosity_tolerance", porosity_tolerance, "a porosity tolerance in [0.0005, 0.05]");
   if (!(strike_off_fraction_of_largest_diameter >= 0.0 && strike_off_fraction_of_largest_diameter <= 1.0))
     refuse("strike_off_fraction_of_largest_diameter", strike_off_fraction_of_largest_diameter, "0 (none) or a fraction of the largest diameter in (0, 1]");
+  if (!(stiffening_steps >= 100 && stiffening_steps <= 1000000))
+    refuse("stiffening_steps", stiffening_steps, "a step limit in [100, 1000000]");
 }
 
 std::vector<double> specimen_diameters(const SpecimenSpec& spec) {

@@ -70,12 +70,19 @@ struct PreparationSpec {
   // (what a laboratory does by hand; the ones left proud by the pour made the soft specimens of the
   // ablation, results/specimen-scatter.md). 0: no strike-off.
   double strike_off_fraction_of_largest_diameter = 0.0;
+  // Each stiffening stage (the law from the deposition softening to the real one in decades) and
+  // each last relaxation runs until the packing is at rest (1 mm/s RMS), its RMS speed stops falling
+  // (by 5 % per 5000 steps), or this many steps. 2500 (packing-v2 and v3) leaves a dense specimen
+  // moving at 7-20 cm/s RMS and still swelling out of its softened overlaps after its porosity is
+  // measured (dense_50kN seed 1: 0.4394 when tuned, 0.4601 after the hand-over settle).
+  int stiffening_steps = 2500;
 
   static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0075, 0.0}; }
   static PreparationSpec laboratory() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25}; }
   bool is_legacy() const {
     return layers == 1 && levelling_plate_kPa == 0.0 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
-           fixed_deposition_friction == 0.0 && porosity_tolerance == 0.0075 && strike_off_fraction_of_largest_diameter == 0.0;
+           fixed_deposition_friction == 0.0 && porosity_tolerance == 0.0075 && strike_off_fraction_of_largest_diameter == 0.0 &&
+           stiffening_steps == 2500;
   }
   void validate() const;  // throws std::invalid_argument naming the field and the value
 };
