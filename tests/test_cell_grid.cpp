@@ -5,6 +5,22 @@
 #include "core/cell_grid.hpp"
 #include "core/seeded_random.hpp"
 
+namespace {
+
+// Every pair within r_i + r_j + skin, by looking at all of them, in (i, j) order.
+std::vector<ugm::CandidatePair> brute_force(const ugm::Particles& p, double skin) {
+  std::vector<ugm::CandidatePair> brute;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      if (dx * dx + dy * dy + dz * dz < reach * reach) brute.push_back({i, j});
+    }
+  return brute;
+}
+
+}  // namespace
+
 TEST_CASE("candidate pairs match a brute-force search, sorted by (i, j)", "[cell_grid]") {
   ugm::SeededRandom random(11);
   ugm::Particles p;
@@ -14,13 +30,7 @@ TEST_CASE("candidate pairs match a brute-force search, sorted by (i, j)", "[cell
   }
   const double skin = 0.5e-3;
   const auto pairs = ugm::find_candidate_pairs(p, skin);
-  std::vector<ugm::CandidatePair> brute;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double reach = p.radius[i] + p.radius[j] + skin;
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) brute.push_back({i, j});
-    }
+  const auto brute = brute_force(p, skin);
   REQUIRE(brute.size() > 1000);
   REQUIRE(pairs.size() == brute.size());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -32,16 +42,6 @@ TEST_CASE("candidate pairs match a brute-force search, sorted by (i, j)", "[cell
 TEST_CASE("candidate pairs of equal spheres, of a few repeated sizes and of many small ones match brute force", "[cell_grid]") {
   // Ties in radius decide which particle looks for a pair; many small spheres beside a few large
   // ones size the cells by the small.
-  auto brute_force = [](const ugm::Particles& p, double skin) {
-    std::vector<ugm::CandidatePair> brute;
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-        const double reach = p.radius[i] + p.radius[j] + skin;
-        const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-        if (dx * dx + dy * dy + dz * dz < reach * reach) brute.push_back({i, j});
-      }
-    return brute;
-  };
   ugm::SeededRandom random(5);
   const double sizes[] = {1e-3, 2e-3, 8e-3};
   for (int layout = 0; layout < 3; ++layout) {
