@@ -111,16 +111,11 @@ void run(FitOptions o) {
   // Everything is checked before the first simulation.
   std::vector<Experiment> experiments;
   for (const std::string& id : o.experiments) experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
-  for (std::size_t a = 0; a < experiments.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (experiments[a].id == experiments[b].id)
-        throw std::invalid_argument("--experiment " + o.experiments[a] + ": experiment " + experiments[a].id + " is given twice");
+  check_fit_experiments(experiments);
   if (o.procedure == "paper" && experiments.size() > 1)
     throw std::invalid_argument("--procedure paper fits one experiment; give one --experiment, or --procedure joint for several");
   const Experiment& experiment = experiments.front();
-  std::string name = o.name;
-  if (name.empty())
-    for (const Experiment& e : experiments) name += (name.empty() ? "" : "_and_") + e.id;
+  const std::string name = o.name.empty() ? fit_name_of(experiments) : o.name;
   if (!is_safe_file_stem(name))
     throw std::invalid_argument("--name '" + name.substr(0, 120) + "' (the result file's name, fit_<name>.json): expected " + safe_file_stem_rule +
                                 (o.name.empty() ? "; the experiment ids joined are too long, give --name" : ""));

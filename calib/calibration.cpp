@@ -215,16 +215,19 @@ void FitSpec::validate() const {
     throw std::invalid_argument("--global-algorithm '" + global_algorithm + "': unknown; expected one of " + known(global_algorithms()));
 }
 
-namespace {
+void check_fit_experiments(const std::vector<Experiment>& experiments) {
+  if (experiments.empty()) throw std::invalid_argument("fit: no experiment given; expected --experiment ID (repeatable)");
+  for (std::size_t a = 0; a < experiments.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (experiments[a].id == experiments[b].id)
+        throw std::invalid_argument("--experiment " + experiments[a].id + " is given twice; each experiment enters the objective once");
+}
 
-// The experiments' ids joined, the study's and the result file's name for a joint fit.
 std::string fit_name_of(const std::vector<Experiment>& experiments) {
   std::string name;
   for (const Experiment& e : experiments) name += (name.empty() ? "" : "_and_") + e.id;
   return name;
 }
-
-}  // namespace
 
 FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress) {
@@ -234,11 +237,7 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
 FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress) {
   spec.validate();
-  if (experiments.empty()) throw std::invalid_argument("fit: no experiment given; expected --experiment ID (repeatable)");
-  for (std::size_t a = 0; a < experiments.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (experiments[a].id == experiments[b].id)
-        throw std::invalid_argument("--experiment " + experiments[a].id + " is given twice; each experiment enters the objective once");
+  check_fit_experiments(experiments);
   const std::size_t n_exp = experiments.size();
   const bool joint = n_exp > 1;
   std::vector<MeasuredTargets> targets;
@@ -287,7 +286,9 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   std::string stage = "local";
   std::vector<std::int64_t> all_runs;
 
-  auto evaluate = [&](const ModelParameters& p, const std::string& role) -> const Evaluated& {
+  // pool_seed_scatter: the start point's seeds, simulated first, give each experiment the seed
+  // scatter pooled into its residual scales.
+  auto evaluate = [&](const ModelParameters& p, const std::string& role, bool pool_seed_scatter = false) -> const Evaluated& {
     const std::vector<double> key = memo_key(p);
     if (auto it = memo.find(key); it != memo.end()) return it->second;
     Evaluated out;
@@ -299,6 +300,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
         db.link_study_run(study, id, role);
         all_runs.push_back(id);
       }
+      if (pool_seed_scatter) pool_with_seed_scatter(targets[e], spec.objective, point.runs);
       append(out.residuals, residuals(targets[e], spec.objective, point.runs), e);
       out.points.push_back(std::move(point));
     }
@@ -328,22 +330,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   } thunk{objective};
   auto nlopt_objective = [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Thunk*>(data)->f(x); };
 
-  // The start point's seeds, simulated first, give the seed scatter pooled into the residual scales
-  // (each experiment's with its own).
-  {
-    Evaluated first;
-    for (std::size_t e = 0; e < n_exp; ++e) {
-      SeedEvaluator::Point point = evaluators[e].evaluate(spec.start);
-      result.runs_simulated += point.simulated;
-      result.runs_reused += point.reused;
-      for (std::int64_t id : point.run_ids) db.link_study_run(study, id, "start"), all_runs.push_back(id);
-      pool_with_seed_scatter(targets[e], spec.objective, point.runs);
-      append(first.residuals, residuals(targets[e], spec.objective, point.runs), e);
-      first.points.push_back(std::move(point));
-    }
-    best_objective = first.residuals.sum_of_squares();
-    memo.emplace(memo_key(spec.start), std::move(first));
-  }
+  best_objective = evaluate(spec.start, "start", /*pool_seed_scatter=*/true).residuals.sum_of_squares();
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
     x[i] = (parameter_value(spec.start, spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);

@@ -82,6 +82,10 @@ FitResult run_fit(const std::filesystem::path& database, const Experiment& exper
 // pin (Cw) two may. The study and the result are named after the ids joined by "_and_".
 FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress = {});
+// At least one experiment, none given twice (each enters the objective once); throws otherwise.
+void check_fit_experiments(const std::vector<Experiment>& experiments);
+// The experiments' ids joined by "_and_": a joint fit's study and result name.
+std::string fit_name_of(const std::vector<Experiment>& experiments);
 
 // The K seed pairs (k, k), k = 1..K, of one parameter point: the fit's common random numbers,
 // simulated in parallel threads (each with its own database connection) or reused when recorded.

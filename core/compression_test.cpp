@@ -60,8 +60,9 @@ CompressionOutcome run_compression(DemSystem& system, const LoadingSpec& spec, c
   out.time_step_s = dt;
   out.time_step_safety = dt_choice.safety_factor;
   out.critical_time_step_s = dt_choice.critical_time_step_s;
-  double d_max = 0.0, top = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) d_max = std::max(d_max, 2 * p.radius[i]), top = std::max(top, p.z[i] + p.radius[i]);
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) d_max = std::max(d_max, 2 * p.radius[i]);
+  const double top = highest_top_m(p);
 
   Mould& mould = system.mould();
   constexpr double head_gap_m = 0.5e-3;  // "just above the packing"

@@ -1,5 +1,7 @@
 #include "core/particles.hpp"
 
+#include <algorithm>
+
 namespace ugm {
 
 void Particles::add(double px, double py, double pz, double r, double m, double modulus) {
@@ -14,6 +16,12 @@ void Particles::add(double px, double py, double pz, double r, double m, double 
   fractured.push_back(0);
   may_fracture.push_back(0);
   fracture_count.push_back(0);
+}
+
+double highest_top_m(const Particles& p) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
+  return top;
 }
 
 }  // namespace ugm

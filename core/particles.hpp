@@ -25,4 +25,7 @@ struct Particles {
   void add(double px, double py, double pz, double r, double m, double modulus);
 };
 
+// The highest sphere top, m (0 for no spheres: the mould's floor).
+double highest_top_m(const Particles& p);
+
 }  // namespace ugm

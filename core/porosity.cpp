@@ -53,9 +53,7 @@ double sphere_volume_inside_cylinder(double sphere_radius, double centre_distanc
 
 PorosityMeasurement measure_porosity(const Particles& p, double mould_radius_m, double radius_fraction, std::optional<double> top_m) {
   const double region_radius = radius_fraction * mould_radius_m;
-  double top = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
-  if (top_m) top = *top_m;
+  const double top = top_m ? *top_m : highest_top_m(p);
   double solid = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     // The plate and the top bound every sphere already (z - r >= ~0, z + r <= top, up to the

@@ -180,12 +180,6 @@ struct RestingPlate {
   }
 };
 
-double highest_top(const Particles& p) {
-  double top = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.z[i] + p.radius[i]);
-  return top;
-}
-
 // Insertion positions of each layer, relative to the layer's base (z = 0 at the top of the layer
 // below): a function of the spec and packing seed alone, drawn once for every deposition tried.
 struct LayerColumns {
@@ -271,7 +265,7 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   std::uint64_t steps = 0;
   for (int layer = 0; layer < prep.layers; ++layer) {
     double base = 0.0, column_top = 0.0;
-    if (system) base = highest_top(system->particles()) + insertion_gap_m;
+    if (system) base = highest_top_m(system->particles()) + insertion_gap_m;
     Particles particles;
     for (std::size_t i = 0; i < n; ++i) {
       if (columns.layer_of[i] > layer) continue;
@@ -312,7 +306,7 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   if (plate_weight > 0.0) {
     d.plate = std::make_unique<RestingPlate>(RestingPlate{plate_weight});
     system->mould().head_present = true;
-    system->mould().head_z_m = highest_top(system->particles()) + insertion_gap_m;
+    system->mould().head_z_m = highest_top_m(system->particles()) + insertion_gap_m;
   }
   const StepHook plate_hook = plate_hook_of(d);
   // Until at rest, or the RMS speed stops falling (a window of 5000 steps: never within packing-v2's
