@@ -106,6 +106,14 @@ void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
                  "each stiffening stage and last relaxation of the deposition runs until at rest, its RMS speed stops falling, or this many steps")
       ->check(CLI::Range(100, 1000000))
       ->capture_default_str();
+  cmd.add_option("--stiffening-substages", preparation.stiffening_substages,
+                 "each decade of the stiffening (deposition softening to the real law) in this many geometric steps, each relaxed")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd.add_option("--settling-drag-per-s", preparation.settling_drag_per_s,
+                 "from the stiffening on, a viscous drag on every sphere (per s) that stops the small spheres flying across the voids; 0: none")
+      ->check(CLI::Range(0.0, 1e5))
+      ->capture_default_str();
   cmd.add_option("--strike-off", preparation.strike_off_fraction_of_largest_diameter,
                  "move the spheres whose top stands more than this fraction of the largest diameter above the median surface into the hollows; 0: none")
       ->check(CLI::Range(0.0, 1.0))

@@ -311,6 +311,8 @@ void DemSystem::step(double dt_s) {
   const double zeta = material_.local_damping;
   const long n = static_cast<long>(p.size());
   double max_drift_sq = 0.0;
+  // The drag's exact decay over one step; without drag the velocities are not touched.
+  const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
 #pragma omp parallel for schedule(static) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
@@ -319,6 +321,7 @@ void DemSystem::step(double dt_s) {
     p.vx[i] += dt_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
     p.vy[i] += dt_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
     p.vz[i] += dt_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
+    if (kept != 1.0) p.vx[i] *= kept, p.vy[i] *= kept, p.vz[i] *= kept;
     p.x[i] += dt_s * p.vx[i];
     p.y[i] += dt_s * p.vy[i];
     p.z[i] += dt_s * p.vz[i];

@@ -76,6 +76,12 @@ class DemSystem {
   double law_scale() const { return law_scale_; }
   void set_friction(double particle_friction, double wall_friction);
   void set_local_damping(double zeta) { material_.local_damping = zeta; }
+  // A viscous drag on every particle's velocity, dv/dt = -c v, for settling a specimen only (never
+  // in a test: MODEL.md's damping is the local one). Local damping acts through the unbalanced
+  // force alone, so a small sphere in free flight across a void, with no force but its weight,
+  // keeps its horizontal speed: a dense specimen keeps hundreds of such rattlers at 0.1-1 m/s.
+  // 0: none (the default).
+  void set_settling_drag(double per_s) { settling_drag_per_s_ = per_s; }
   // The Verlet skin (a pair is a candidate within r_i + r_j + skin): wide while particles fall,
   // narrow once they creep. An open candidate adds exact zeros to the forces and carries no history,
   // so the skin changes what a step costs, never what it computes.
@@ -138,6 +144,7 @@ class DemSystem {
 
   Particles particles_;
   MaterialParameters material_;
+  double settling_drag_per_s_ = 0.0;
   Mould mould_;
   double skin_m_;
   double law_scale_ = 1.0;

@@ -104,6 +104,8 @@ nlohmann::ordered_json preparation_json(const PreparationSpec& p) {
   if (p.porosity_tolerance != PreparationSpec::legacy().porosity_tolerance) j["porosity_tolerance"] = p.porosity_tolerance;
   if (p.strike_off_fraction_of_largest_diameter > 0.0) j["strike_off_fraction_of_largest_diameter"] = p.strike_off_fraction_of_largest_diameter;
   if (p.stiffening_steps != PreparationSpec::legacy().stiffening_steps) j["stiffening_steps"] = p.stiffening_steps;
+  if (p.settling_drag_per_s > 0.0) j["settling_drag_per_s"] = p.settling_drag_per_s;
+  if (p.stiffening_substages != 1) j["stiffening_substages"] = p.stiffening_substages;
   return j;
 }
 
@@ -121,9 +123,11 @@ PreparationSpec preparation_from_json(const nlohmann::json& j, const std::string
     else if (key == "porosity_tolerance") p.porosity_tolerance = value.get<double>();
     else if (key == "strike_off_fraction_of_largest_diameter") p.strike_off_fraction_of_largest_diameter = value.get<double>();
     else if (key == "stiffening_steps" && value.is_number_integer()) p.stiffening_steps = value.get<int>();
+    else if (key == "settling_drag_per_s") p.settling_drag_per_s = value.get<double>();
+    else if (key == "stiffening_substages" && value.is_number_integer()) p.stiffening_substages = value.get<int>();
     else
       throw std::invalid_argument(where + ": unknown or mistyped preparation field '" + key +
-                                  "'; expected layers (an integer), levelling_plate_kPa, levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction, porosity_tolerance, strike_off_fraction_of_largest_diameter, stiffening_steps (an integer)");
+                                  "'; expected layers (an integer), levelling_plate_kPa, levelling_plate_N, bedding_load_N, handover_rms_speed_m_per_s, fixed_deposition_friction, porosity_tolerance, strike_off_fraction_of_largest_diameter, stiffening_steps (an integer), settling_drag_per_s, stiffening_substages (an integer)");
   }
   p.validate();
   return p;

@@ -141,10 +141,15 @@ std::uint64_t relax(DemSystem& system, const MaterialParameters& material, doubl
     }
     speed = rms_speed(system.particles());
     if (progress && steps % 5000 == 0) {
-      char line[160];
-      std::snprintf(line, sizeof line, "    t %.3f s, rms speed %.3g m/s, %llu rebuilds", system.time_s() - start, speed,
-                    static_cast<unsigned long long>(system.neighbour_rebuilds()));
-      progress(line);
+      char line[200];
+      std::snprintf(line, sizeof line, "    t %.4f s, rms speed %.3g m/s, %zu contacts, %llu rebuilds", system.time_s() - start, speed,
+                    system.contact_count(), static_cast<unsigned long long>(system.neighbour_rebuilds()));
+      std::string text = line;
+      if (system.mould().head_present) {
+        std::snprintf(line, sizeof line, ", plate at %.3f mm", 1e3 * system.mould().head_z_m);
+        text += line;
+      }
+      progress(text);
     }
     if (system.time_s() - start >= minimum_time_s && speed < settled_speed) break;
     if (until_plateau && steps % plateau_window_steps == 0) {
@@ -317,12 +322,20 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   // graded specimen (its 2 mm spheres had about four times the candidates they touch) and changes
   // no result (DemSystem::set_skin).
   system->set_skin(creeping_skin_m(d_min));
+  system->set_settling_drag(prep.settling_drag_per_s);
   // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
   // full stiffness at once.
   // Each stage releases the energy of the softer stage's overlaps: settle it with the static
   // damping PFC uses (0.7).
   system->set_local_damping(stiffening_damping);
-  for (double scale : {1e-3, 1e-2, 1e-1, 1.0}) {
+  std::vector<double> scales = {1e-3, 1e-2, 1e-1, 1.0};
+  if (prep.stiffening_substages > 1) {
+    const int count = static_cast<int>(std::lround(-std::log10(deposition_softening))) * prep.stiffening_substages;
+    scales.clear();
+    for (int k = 1; k < count; ++k) scales.push_back(deposition_softening * std::pow(10.0, double(k) / prep.stiffening_substages));
+    scales.push_back(1.0);
+  }
+  for (double scale : scales) {
     system->set_law_scale(scale);
     steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   }
@@ -404,6 +417,10 @@ void PreparationSpec::validate() const {
     refuse("strike_off_fraction_of_largest_diameter", strike_off_fraction_of_largest_diameter, "0 (none) or a fraction of the largest diameter in (0, 1]");
   if (!(stiffening_steps >= 100 && stiffening_steps <= 1000000))
     refuse("stiffening_steps", stiffening_steps, "a step limit in [100, 1000000]");
+  if (!(stiffening_substages >= 1 && stiffening_substages <= 100))
+    refuse("stiffening_substages", stiffening_substages, "1 to 100 steps per decade");
+  if (!(settling_drag_per_s >= 0.0 && settling_drag_per_s <= 1e5))
+    refuse("settling_drag_per_s", settling_drag_per_s, "0 (none) or a drag rate in (0, 1e5] per s");
 }
 
 std::vector<double> specimen_diameters(const SpecimenSpec& spec) {

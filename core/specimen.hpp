@@ -70,19 +70,32 @@ struct PreparationSpec {
   // (what a laboratory does by hand; the ones left proud by the pour made the soft specimens of the
   // ablation, results/specimen-scatter.md). 0: no strike-off.
   double strike_off_fraction_of_largest_diameter = 0.0;
-  // Each stiffening stage (the law from the deposition softening to the real one in decades) and
-  // each last relaxation runs until the packing is at rest (1 mm/s RMS), its RMS speed stops falling
-  // (by 5 % per 5000 steps), or this many steps. 2500 (packing-v2 and v3) leaves a dense specimen
-  // moving at 7-20 cm/s RMS and still swelling out of its softened overlaps after its porosity is
-  // measured (dense_50kN seed 1: 0.4394 when tuned, 0.4601 after the hand-over settle).
+  // Each stiffening stage (the law from the deposition softening to the real one in decades, or
+  // stiffening_substages steps per decade) and each last relaxation runs until the packing is at
+  // rest (1 mm/s RMS), its RMS speed stops falling (by 5 % per 5000 steps), or this many steps.
+  // 2500 (packing-v2 and v3) leaves a dense specimen moving at 7-20 cm/s RMS after the decades, its
+  // plate still rising when the porosity is measured (dense_50kN seed 1: 0.4394 when tuned, 0.4601
+  // after the hand-over settle).
   int stiffening_steps = 2500;
+  // From the stiffening on, a viscous drag on every sphere (DemSystem::set_settling_drag), per s:
+  // the local damping stops a sphere only through the forces on it, so the small spheres of a dense
+  // specimen that the stiffening throws into the voids keep flying across them. 0: none.
+  double settling_drag_per_s = 0.0;
+  // Each decade of the stiffening in this many geometric steps, each relaxed (up to
+  // stiffening_steps): a decade at once multiplies every force by 10 over the overlaps of the softer
+  // law, and a dense specimen's 2 mm spheres sit up to a fifth of their radius deep in their
+  // neighbours under the softened law: the packing and its plate are thrown up (dense_50kN seed 1:
+  // 0.1-0.19 m/s RMS after the decades, the plate 5 mm higher, porosity 0.431 for 0.413 with 10
+  // steps of 500 at the same mu_dep; results/specimen-scatter.md). 1: decades (packing-v2 and v3).
+  int stiffening_substages = 1;
 
   static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0075, 0.0}; }
   static PreparationSpec laboratory() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25}; }
   bool is_legacy() const {
     return layers == 1 && levelling_plate_kPa == 0.0 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
            fixed_deposition_friction == 0.0 && porosity_tolerance == 0.0075 && strike_off_fraction_of_largest_diameter == 0.0 &&
-           stiffening_steps == 2500;
+           stiffening_steps == 2500 && settling_drag_per_s == 0.0 &&
+           stiffening_substages == 1;
   }
   void validate() const;  // throws std::invalid_argument naming the field and the value
 };

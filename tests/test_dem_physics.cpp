@@ -114,3 +114,34 @@ TEST_CASE("total energy never grows without external work in a closed box", "[de
   CHECK(total() < start);  // collisions with friction and plasticity dissipate
   CHECK(system.contact_count() > 0);
 }
+
+TEST_CASE("local damping leaves a force-free flight alone; the settling drag decays it as exp(-c t)", "[dem][damping]") {
+  // Why the drag exists: Cundall's local damping acts through the unbalanced force, so a sphere
+  // crossing a void with no force on it keeps its speed.
+  Particles p;
+  const double r = 1e-3;
+  p.add(0.0, 0.0, 0.02, r, sphere_mass(r), modulus);
+  p.vx[0] = 0.5;
+  p.vy[0] = -0.2;
+  ugm::MaterialParameters material;
+  material.local_damping = 0.7;
+  material.gravity_m_per_s2 = 0.0;
+  const double dt = 1e-6;
+  const int steps = 2000;
+  DemSystem undragged(p, material, open_mould(), 1e-3);
+  settle(undragged, dt, steps);
+  CHECK(undragged.particles().vx[0] == 0.5);
+  CHECK(undragged.particles().vy[0] == -0.2);
+
+  DemSystem dragged(p, material, open_mould(), 1e-3);
+  const double drag_per_s = 300.0;
+  dragged.set_settling_drag(drag_per_s);
+  settle(dragged, dt, steps);
+  const double kept = std::exp(-drag_per_s * steps * dt);
+  CHECK(dragged.particles().vx[0] == Approx(0.5 * kept).epsilon(1e-12));
+  CHECK(dragged.particles().vy[0] == Approx(-0.2 * kept).epsilon(1e-12));
+  // The path: x(t) = v0 (1 - exp(-c t)) / c, up to the leapfrog's offset of half a step (c dt / 2).
+  const double travelled = 0.5 * (1.0 - kept) / drag_per_s;
+  CHECK(dragged.particles().x[0] == Approx(travelled).epsilon(drag_per_s * dt));
+  CHECK(std::abs(dragged.particles().x[0] - travelled) > 0.1 * drag_per_s * dt * travelled);  // the offset is there
+}

@@ -105,6 +105,26 @@ TEST_CASE("a legacy preparation keeps its packing key; a layered one has its own
   CHECK_THROWS_WITH(layered.validate(), Catch::Contains("layers 0"));
 }
 
+TEST_CASE("the stiffening's sub-stages and the settling drag enter a packing key only away from their defaults", "[packing]") {
+  const ugm::PreparationSpec laboratory = ugm::PreparationSpec::laboratory();
+  const nlohmann::ordered_json at_default = ugm::preparation_json(laboratory);
+  CHECK_FALSE(at_default.contains("stiffening_substages"));
+  CHECK_FALSE(at_default.contains("settling_drag_per_s"));
+  ugm::PreparationSpec gentle = laboratory;
+  gentle.stiffening_substages = 10;
+  gentle.settling_drag_per_s = 200.0;
+  CHECK(ugm::packing_key(mini_spec(gentle)) != ugm::packing_key(mini_spec(laboratory)));
+  const ugm::PreparationSpec back = ugm::preparation_from_json(ugm::preparation_json(gentle), "here");
+  CHECK(back.stiffening_substages == 10);
+  CHECK(back.settling_drag_per_s == 200.0);
+  CHECK_THROWS_WITH(ugm::preparation_from_json({{"stiffening_substages", 2.5}}, "run 3"), Catch::Contains("'stiffening_substages'"));
+  gentle.stiffening_substages = 0;
+  CHECK_THROWS_WITH(gentle.validate(), Catch::Contains("stiffening_substages 0"));
+  gentle.stiffening_substages = 10;
+  gentle.settling_drag_per_s = -1.0;
+  CHECK_THROWS_WITH(gentle.validate(), Catch::Contains("settling_drag_per_s -1"));
+}
+
 TEST_CASE("a layered specimen levelled under a plate meets its porosity to the plate and is settled at hand-over", "[simulation][packing]") {
   ugm::PreparationSpec preparation;
   preparation.layers = 3;
