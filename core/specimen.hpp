@@ -83,8 +83,8 @@ struct PreparationSpec {
   double settling_drag_per_s = 0.0;
   // Each decade of the stiffening in this many geometric steps, each relaxed (up to
   // stiffening_steps): a decade at once multiplies every force by 10 over the overlaps of the softer
-  // law, and a dense specimen's 2 mm spheres sit up to a fifth of their radius deep in their
-  // neighbours under the softened law: the packing and its plate are thrown up (dense_50kN seed 1:
+  // law, whose overlaps are (1e4)^(2/3), about 460, times the real law's at the same force (Hertz):
+  // the packing and its plate are thrown up (dense_50kN seed 1:
   // 0.1-0.19 m/s RMS after the decades, the plate 5 mm higher, porosity 0.431 for 0.413 with 10
   // steps of 500 at the same mu_dep; results/specimen-scatter.md). 1: decades (packing-v2 and v3).
   int stiffening_substages = 1;
