@@ -17,7 +17,6 @@
 #include "calib/seed_scatter.hpp"
 #include "core/atomic_file.hpp"
 #include "core/build_version.hpp"
-#include "core/number_text.hpp"
 #include "core/packing_store.hpp"
 #include "core/physics_version.hpp"
 
@@ -178,7 +177,13 @@ void run(ScatterOptions o) {
   }
   std::printf("%-8s %9s %9s %10s %8s %12s %8s %12s %8s %6s %6s\n", "seed", "porosity", "at preload", "top out mm", "coord.", "handover mm/s",
               "mu_dep", "u(Pmax) mm", "Bg %", "head", "early");
-  auto cell = [](const nlohmann::ordered_json& v) { return v.is_null() ? std::string("n/a") : number_text(v.get<double>()).substr(0, 7); };
+  // Six significant digits, the exponent kept (a cut string made 4.9e-18 read 4.92222).
+  auto cell = [](const nlohmann::ordered_json& v) {
+    if (v.is_null()) return std::string("n/a");
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v.get<double>());
+    return std::string(text);
+  };
   for (const auto& seed : j["anatomy"]["seeds"])
     std::printf("%-8s %9s %9s %10s %8s %12s %8s %12s %8s %6s %6s\n",
                 (std::to_string(seed["packing_seed"].get<std::uint64_t>()) + "/" + std::to_string(seed["strength_seed"].get<std::uint64_t>())).c_str(),
