@@ -39,6 +39,7 @@ rows=(
   "bedded-5kN|laboratory, plus bedding in under 5 kN on the plate|--bedding-load-kN 5"
   "fixed-mu-dep|laboratory, but mu_dep fixed at 0.505 for every seed (not tuned to the porosity)|--fixed-deposition-friction 0.505"
   "head-10mm-s|laboratory, but the head at a fixed 10 mm/s (controlled: 30-160 mm/s)|--speed-mm-per-s 10"
+  "stiffening-substages|laboratory, but each decade of the stiffening in 10 steps of at most 500 (not thrown up)|--stiffening-substages 10 --stiffening-steps 500"
 )
 
 report=$out/specimen-scatter.md
