@@ -323,8 +323,8 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   // no result (DemSystem::set_skin).
   system->set_skin(creeping_skin_m(d_min));
   system->set_settling_drag(prep.settling_drag_per_s);
-  // Stiffen in decades, relaxing after each, so the overlaps of the soft packing never meet the
-  // full stiffness at once.
+  // Stiffen in decades, or in stiffening_substages geometric steps per decade, relaxing after each,
+  // so the overlaps of the soft packing never meet the full stiffness at once.
   // Each stage releases the energy of the softer stage's overlaps: settle it with the static
   // damping PFC uses (0.7).
   system->set_local_damping(stiffening_damping);
