@@ -185,6 +185,18 @@ struct RestingPlate {
   }
 };
 
+// The law scales of the stiffening, from the deposition softening to the real law: `per_decade`
+// geometric steps in each decade, the last exactly 1. One per decade is spelled out, so the
+// decades of packing-v2 and v3 stay the same doubles whatever std::pow rounds to.
+std::vector<double> stiffening_scales(int per_decade) {
+  if (per_decade == 1) return {1e-3, 1e-2, 1e-1, 1.0};
+  const int count = static_cast<int>(std::lround(-std::log10(deposition_softening))) * per_decade;
+  std::vector<double> scales;
+  for (int k = 1; k < count; ++k) scales.push_back(deposition_softening * std::pow(10.0, double(k) / per_decade));
+  scales.push_back(1.0);
+  return scales;
+}
+
 // Insertion positions of each layer, relative to the layer's base (z = 0 at the top of the layer
 // below): a function of the spec and packing seed alone, drawn once for every deposition tried.
 struct LayerColumns {
@@ -328,14 +340,7 @@ Deposition deposit(const SpecimenSpec& spec, const std::vector<double>& diameter
   // Each stage releases the energy of the softer stage's overlaps: settle it with the static
   // damping PFC uses (0.7).
   system->set_local_damping(stiffening_damping);
-  std::vector<double> scales = {1e-3, 1e-2, 1e-1, 1.0};
-  if (prep.stiffening_substages > 1) {
-    const int count = static_cast<int>(std::lround(-std::log10(deposition_softening))) * prep.stiffening_substages;
-    scales.clear();
-    for (int k = 1; k < count; ++k) scales.push_back(deposition_softening * std::pow(10.0, double(k) / prep.stiffening_substages));
-    scales.push_back(1.0);
-  }
-  for (double scale : scales) {
+  for (double scale : stiffening_scales(prep.stiffening_substages)) {
     system->set_law_scale(scale);
     steps += relax(*system, material, 0.0, 0.5, progress, stiffening_steps, settled_speed_m_per_s, plate_hook, true);
   }
