@@ -47,8 +47,9 @@ struct RunOptions {
   double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
   int threads = 0;                        // 0: OpenMP's default
-  // How the specimen is built (core/specimen.hpp): the laboratory-like preparation (packing-v3) since
-  // issue 14; a record without one was made with PreparationSpec::legacy() (packing-v2).
+  // How the specimen is built (core/specimen.hpp): the laboratory-like preparation since issue 14
+  // (packing-v4: stiffened in sub-stages; packing-v3 in decades); a record without one was made
+  // with PreparationSpec::legacy() (packing-v2).
   PreparationSpec preparation = PreparationSpec::laboratory();
 
   // Throws std::invalid_argument naming the option, its value and the range expected: a fixed

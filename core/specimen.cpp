@@ -38,6 +38,12 @@ constexpr DepositionResponse graded_response{0.408, 0.4402, 0.27};
 // 16 seeds), slope 0.21; graded: the v2 slope, shifted as the equal spheres were (a first guess).
 constexpr DepositionResponse layered_equal_spheres_response{0.505, 0.490, 0.21};
 constexpr DepositionResponse layered_graded_response{0.55, 0.4402, 0.27};
+// packing-v4 (the stiffening in sub-stages keeps the porosity the deposition left, which the
+// decades raised): equal spheres 0.490 at 0.550 (mean of the 8 tuned seeds), the v3 slope; the
+// dense_50kN specimen of seed 1: 0.4238, 0.4366, 0.4437 and 0.4405 at 0.549, 0.627, 0.700 and
+// 0.662, slope 0.13.
+constexpr DepositionResponse substaged_equal_spheres_response{0.550, 0.490, 0.21};
+constexpr DepositionResponse substaged_graded_response{0.662, 0.4405, 0.13};
 constexpr double settled_speed_m_per_s = 1e-3;   // RMS speed below this: at rest
 constexpr double insertion_gap_m = 0.2e-3;       // clearance between spheres and to walls at insertion
 constexpr double insertion_solid_fraction = 0.35;
@@ -393,7 +399,8 @@ void settle_for_handover(Deposition& d, const SpecimenSpec& spec, const Progress
 }  // namespace
 
 const char* generator_version_of(const PreparationSpec& preparation) {
-  return preparation.is_legacy() ? packing_generator_version : layered_packing_generator_version;
+  if (preparation.is_legacy()) return packing_generator_version;
+  return preparation.stiffening_substages == 1 ? layered_packing_generator_version : substaged_packing_generator_version;
 }
 
 double PreparationSpec::plate_weight_N(double mould_radius_m) const {
@@ -487,8 +494,9 @@ Packing prepare_packing(const SpecimenSpec& spec, const ProgressSink& progress) 
   double lo_mu = 0.0, hi_mu = deposition_friction_max;
   double lo_phi = NAN, hi_phi = NAN;
   const bool equal = std::holds_alternative<EqualSpheres>(spec.sizes);
-  const DepositionResponse response = spec.preparation.is_legacy() ? (equal ? equal_spheres_response : graded_response)
-                                                                   : (equal ? layered_equal_spheres_response : layered_graded_response);
+  const DepositionResponse response = spec.preparation.is_legacy()                ? (equal ? equal_spheres_response : graded_response)
+                                      : spec.preparation.stiffening_substages == 1 ? (equal ? layered_equal_spheres_response : layered_graded_response)
+                                                                                   : (equal ? substaged_equal_spheres_response : substaged_graded_response);
   const double porosity_per_friction = response.slope;
   // A function of the spec alone, so the packing is too (never a hint from another seed).
   const double fixed = spec.preparation.fixed_deposition_friction;

@@ -27,12 +27,13 @@ using SizeSource = std::variant<EqualSpheres, VolumeGradation>;
 
 // How the specimen is built (the factors of the specimen-scatter ablation, issue 14). The fields'
 // defaults are packing-v2's single pour (`legacy()`), which is also what an absent field of a record
-// means; `laboratory()` is the laboratory-like preparation of packing-v3 that the ablation chose
-// (results/specimen-scatter.md) and a run's default (RunOptions): 4 layers, a 2.5 kPa levelling plate
+// means; `laboratory()` is the laboratory-like preparation that the ablation chose
+// (results/specimen-scatter.md) and a run's default (RunOptions), packing-v4: 4 layers, a 2.5 kPa levelling plate
 // (19.6 N over the 100 mm mould: a 2 kg cover plate), settled towards 0.1 mm/s RMS before hand-over
 // (until the RMS speed stops falling: a few rattlers leave single-size specimens at 1-10 mm/s),
 // mu_dep tuned to within 0.002 of the target porosity, the top struck off at a quarter of the
-// largest diameter.
+// largest diameter, the stiffening in 10 steps per decade of at most 500 steps each (packing-v3:
+// one per decade of at most 2500).
 struct PreparationSpec {
   // The mould is filled in this many layers of equal mass and equal gradation (the sizes, largest
   // first, are dealt out to the layers in turn), each inserted over the settled one below, deposited
@@ -86,11 +87,14 @@ struct PreparationSpec {
   // law, whose overlaps are (1e4)^(2/3), about 460, times the real law's at the same force (Hertz):
   // the packing and its plate are thrown up (dense_50kN seed 1:
   // 0.1-0.19 m/s RMS after the decades, the plate 5 mm higher, porosity 0.431 for 0.413 with 10
-  // steps of 500 at the same mu_dep; results/specimen-scatter.md). 1: decades (packing-v2 and v3).
+  // steps of 500 at the same mu_dep; results/specimen-scatter.md). 1: decades (packing-v2 and v3);
+  // 10 of at most 500 steps each: packing-v4.
   int stiffening_substages = 1;
 
   static PreparationSpec legacy() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0075, 0.0}; }
-  static PreparationSpec laboratory() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25}; }
+  static PreparationSpec laboratory() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25, 500, 0.0, 10}; }
+  // packing-v3's laboratory-like preparation: the same, stiffened in decades.
+  static PreparationSpec laboratory_in_decades() { return {4, 2.5, 0.0, 0.0, 1e-4, 0.0, 0.002, 0.25}; }
   bool is_legacy() const {
     return layers == 1 && levelling_plate_kPa == 0.0 && levelling_plate_N == 0.0 && bedding_load_N == 0.0 && handover_rms_speed_m_per_s == 0.0 &&
            fixed_deposition_friction == 0.0 && porosity_tolerance == 0.0075 && strike_off_fraction_of_largest_diameter == 0.0 &&
@@ -131,8 +135,11 @@ struct Packing {
 // (and on which of K parallel seeds finished first), not on its spec and seed alone.
 // v3: the preparation of PreparationSpec (layers, levelling plate, settled hand-over); a v2
 // packing is a v3 one with PreparationSpec::legacy().
+// v4: the stiffening in sub-stages (stiffening_substages > 1), and mu_dep's first guess from what
+// the sub-staged specimens answered.
 inline constexpr const char* packing_generator_version = "packing-v2";
 inline constexpr const char* layered_packing_generator_version = "packing-v3";
+inline constexpr const char* substaged_packing_generator_version = "packing-v4";
 const char* generator_version_of(const PreparationSpec& preparation);
 
 // Diameters of the specimen in creation order (a function of the spec and packing seed only).

@@ -4,17 +4,17 @@ set output 'fit_single_20kN_and_single_35kN__single_20kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN fit: E 24.8 GPa, sigma_w 301 MPa, Cw 0.502; Bg measured 0.81 %, simulated 0.48 %' noenhanced
+set title 'single_20kN fit: E 46.8 GPa, sigma_w 357 MPa, Cw 0.403; Bg measured 0.27 %, simulated 0.28 %' noenhanced
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top
 plot 'fit_single_20kN_and_single_35kN__single_20kN.csv' using 2:(strcol(1) eq 'band' ? $4 : NaN):(strcol(1) eq 'band' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max band', \
   '' using 2:(strcol(1) eq 'band' ? $3 : NaN) with lines lw 2.5 lc rgb 'black' title 'measured mean', \
-  '' using 2:(strcol(1) eq 'seed1' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 1 (Bg 0.41 %)', \
+  '' using 2:(strcol(1) eq 'seed1' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 1 (Bg 0.00 %)', \
   '' using 2:(strcol(1) eq 'seed2' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 2 (Bg 0.20 %)', \
-  '' using 2:(strcol(1) eq 'seed3' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 3 (Bg 0.20 %)', \
-  '' using 2:(strcol(1) eq 'seed4' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 4 (Bg 1.42 %)', \
-  '' using 2:(strcol(1) eq 'seed5' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 5 (Bg 0.41 %)', \
-  '' using 2:(strcol(1) eq 'seed6' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 6 (Bg 0.41 %)', \
-  '' using 2:(strcol(1) eq 'seed7' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 7 (Bg 0.41 %)', \
-  '' using 2:(strcol(1) eq 'seed8' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 8 (Bg 0.41 %)'
+  '' using 2:(strcol(1) eq 'seed3' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 3 (Bg 0.41 %)', \
+  '' using 2:(strcol(1) eq 'seed4' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 4 (Bg 0.20 %)', \
+  '' using 2:(strcol(1) eq 'seed5' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 5 (Bg 0.20 %)', \
+  '' using 2:(strcol(1) eq 'seed6' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 6 (Bg 1.02 %)', \
+  '' using 2:(strcol(1) eq 'seed7' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 7 (Bg 0.20 %)', \
+  '' using 2:(strcol(1) eq 'seed8' ? $3 : NaN) with lines lw 1.5 title 'fitted, seed 8 (Bg 0.00 %)'

@@ -106,10 +106,20 @@ TEST_CASE("a legacy preparation keeps its packing key; a layered one has its own
 }
 
 TEST_CASE("the stiffening's sub-stages and the settling drag enter a packing key only away from their defaults", "[packing]") {
-  const ugm::PreparationSpec laboratory = ugm::PreparationSpec::laboratory();
+  // packing-v3's preparation (decades, no drag) keeps the key its packings and runs were recorded under.
+  const ugm::PreparationSpec laboratory = ugm::PreparationSpec::laboratory_in_decades();
   const nlohmann::ordered_json at_default = ugm::preparation_json(laboratory);
   CHECK_FALSE(at_default.contains("stiffening_substages"));
+  CHECK_FALSE(at_default.contains("stiffening_steps"));
   CHECK_FALSE(at_default.contains("settling_drag_per_s"));
+  CHECK(ugm::generator_version_of(laboratory) == std::string("packing-v3"));
+  // Today's default (packing-v4) is the same stiffened in sub-stages: its own version and key.
+  const ugm::PreparationSpec substaged = ugm::PreparationSpec::laboratory();
+  CHECK(ugm::generator_version_of(substaged) == std::string("packing-v4"));
+  CHECK(ugm::generator_version_of(ugm::RunOptions{}.preparation) == std::string("packing-v4"));
+  CHECK(ugm::preparation_json(substaged)["stiffening_substages"] == 10);
+  CHECK(ugm::preparation_json(substaged)["stiffening_steps"] == 500);
+  CHECK(ugm::packing_key(mini_spec(substaged)) != ugm::packing_key(mini_spec(laboratory)));
   ugm::PreparationSpec gentle = laboratory;
   gentle.stiffening_substages = 10;
   gentle.settling_drag_per_s = 200.0;

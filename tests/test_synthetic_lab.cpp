@@ -139,9 +139,8 @@ TEST_CASE("every shipped synthetic dataset records the physics and the preparati
     INFO(id);
     CHECK(data.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
   }
-  // The single-size datasets are made with today's default preparation (issue 14: packing-v3). The
-  // dense ones still record packing-v2's: their regeneration (15 000 particles, 6 runs to 50 kN)
-  // waits for the faster dense deposition of issue 14.
+  // The single-size datasets are made with today's default preparation (issue 14: packing-v4, the
+  // stiffening in sub-stages). The dense ones are being re-made under it.
   for (const char* id : {"single_35kN", "single_20kN"}) {
     const ugm::Experiment data = ugm::load_experiment((shipped / id).string());
     INFO(id);
