@@ -6,6 +6,7 @@ add_executable(ugm_unit_tests
   test_tangential_law.cpp
   test_stiffness_bound.cpp
   test_weibull_failure.cpp
+  test_contact_failure.cpp
   test_gradation.cpp
   test_breakage.cpp
   test_model_registry.cpp
@@ -90,7 +91,7 @@ add_test(NAME cli.simulate_mini_json
 # `prepare`: a laboratory-like specimen, described; asked again, it comes from the cache. Bad
 # preparation options are refused with the option and the value.
 add_test(NAME cli.prepare_layered_json
-  COMMAND ${expect} 0 "\"generator\":\"packing-v3\".*\"top_protrusion_mm\":[0-9.]+.*\"coordination_number\""
+  COMMAND ${expect} 0 "\"generator\":\"packing-v4\".*\"top_protrusion_mm\":[0-9.]+.*\"coordination_number\""
           ${cli} prepare --experiment ${mini} --layers 3 --levelling-plate-N 5 --handover-rms-speed-mm-per-s 0.1 --json --quiet
           --cache ${CMAKE_CURRENT_BINARY_DIR}/cli_prepare_cache)
 add_test(NAME cli.prepare_rejects_zero_layers COMMAND ${expect} 105 "--layers: Value 0 not in range" ${cli} prepare --experiment ${mini} --layers 0)

@@ -65,7 +65,11 @@ TEST_CASE("the breakage history of a run ends at its Bg and its size classes are
   ugm::RunOptions options;
   options.cache_dir = dir / "cache";
   options.strength_seed = 3;
-  const ugm::RunResult run = ugm::simulate(mini, ugm::ModelParameters{}, options);
+  // Weaker than Table 3, so that the 100 spheres break several times over (a history to check)
+  // whatever packing the preparation of the day makes.
+  ugm::ModelParameters weaker;
+  weaker.sigma_w_MPa = 200.0;
+  const ugm::RunResult run = ugm::simulate(mini, weaker, options);
   REQUIRE(run.n_fractured > 2);
 
   const ugm::Packing packing = ugm::packing_of_run(mini, run, options.cache_dir);
