@@ -21,6 +21,7 @@
 #include "core/packing_store.hpp"
 #include "core/seeded_random.hpp"
 #include "core/time_step.hpp"
+#include "core/weibull_failure.hpp"
 
 
 int main(int argc, char** argv) {

@@ -61,7 +61,7 @@ NormalLaw DemSystem::wall_law(std::uint32_t i) const {
                    scaled(material_.normal_constants, law_scale_));
 }
 
-void DemSystem::enable_failure(const WeibullFailure& failure, const Weakening& weakening,
+void DemSystem::enable_failure(const FailureLaw& failure, const Weakening& weakening,
                                const std::vector<double>& quantiles) {
   if (quantiles.size() != particles_.size())
     throw std::invalid_argument("enable_failure: " + std::to_string(quantiles.size()) + " quantiles for " +
@@ -183,7 +183,7 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
   contact.tangential_N = t.history.force_N;
   contact.tangential_stiffness = t.history.stiffness_N_per_m;
   contact.breaks = p.may_fracture[i] && failure_ &&
-                   n.force_N >= p.strength_factor[i] * wall_radius_factor_[i] * law_scale_;
+                   reaches_critical_force(n.force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
   force_sum += n.force_N * normal + contact.tangential_N;
 }
 
@@ -223,11 +223,9 @@ void DemSystem::compute_forces(double dt_s) {
     c.tangential_stiffness = tr.history.stiffness_N_per_m;
     pair_force_on_i_[static_cast<std::size_t>(k)] = nr.force_N * normal + c.tangential_N;
     if (failure_) {
-      // F_C of each particle at this contact's R0 (eq. 15); under deposition softening the
-      // comparison is made at the real force (there is no failure during deposition anyway).
-      const double threshold = c.radius_factor * law_scale_;
-      c.breaks_i = p.may_fracture[c.i] && nr.force_N >= p.strength_factor[c.i] * threshold;
-      c.breaks_j = p.may_fracture[c.j] && nr.force_N >= p.strength_factor[c.j] * threshold;
+      // F_C of each particle at this contact's R0 (eq. 15).
+      c.breaks_i = p.may_fracture[c.i] && reaches_critical_force(nr.force_N, p.strength_factor[c.i], c.radius_factor, law_scale_);
+      c.breaks_j = p.may_fracture[c.j] && reaches_critical_force(nr.force_N, p.strength_factor[c.j], c.radius_factor, law_scale_);
       any_break |= c.breaks_i | c.breaks_j;
     }
   }
@@ -292,14 +290,14 @@ void DemSystem::apply_fractures() {
   };
   // Fixed order: pairs by (i, j), then walls by particle.
   for (const PairContact& c : pairs_) {
-    if (c.breaks_i) fracture(c.i, ContactKind::particle, c.j, c.normal_force_N, p.strength_factor[c.i] * c.radius_factor);
-    if (c.breaks_j) fracture(c.j, ContactKind::particle, c.i, c.normal_force_N, p.strength_factor[c.j] * c.radius_factor);
+    if (c.breaks_i) fracture(c.i, ContactKind::particle, c.j, c.normal_force_N, critical_force_N(p.strength_factor[c.i], c.radius_factor));
+    if (c.breaks_j) fracture(c.j, ContactKind::particle, c.i, c.normal_force_N, critical_force_N(p.strength_factor[c.j], c.radius_factor));
   }
   const ContactKind kinds[wall_count] = {ContactKind::plate, ContactKind::cylinder, ContactKind::head};
   for (int wall = 0; wall < wall_count; ++wall)
     for (std::uint32_t i = 0; i < p.size(); ++i)
       if (walls_[wall][i].breaks)
-        fracture(i, kinds[wall], i, walls_[wall][i].normal_force_N, p.strength_factor[i] * wall_radius_factor_[i]);
+        fracture(i, kinds[wall], i, walls_[wall][i].normal_force_N, critical_force_N(p.strength_factor[i], wall_radius_factor_[i]));
   // The weakened modulus acts from the next force evaluation on (MODEL.md §6).
   for (std::uint32_t i : changed) refresh_laws_of(i);
 }

@@ -23,7 +23,7 @@
 #include "core/particles.hpp"
 #include "core/tangential_law.hpp"
 #include "core/weakening.hpp"
-#include "core/weibull_failure.hpp"
+#include "core/failure_law.hpp"
 
 namespace ugm {
 
@@ -63,9 +63,9 @@ class DemSystem {
  public:
   DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m);
 
-  // Weibull failure and what follows it; without these calls nothing fractures. Quantiles are
-  // per particle, in (0, 1). The pointed-to objects must outlive the system.
-  void enable_failure(const WeibullFailure& failure, const Weakening& weakening, const std::vector<double>& quantiles);
+  // Contact failure (the base law: Weibull's) and what follows it; without this call nothing
+  // fractures. Quantiles are per particle, in (0, 1). The pointed-to objects must outlive the system.
+  void enable_failure(const FailureLaw& failure, const Weakening& weakening, const std::vector<double>& quantiles);
 
   // Deposition softening: every contact law becomes F(h) -> s F(h) (E and Fs scaled together, so
   // hs, h1 and hL stay put); s = 1 is the real law.
@@ -117,7 +117,7 @@ class DemSystem {
   struct PairContact {
     std::uint32_t i, j;
     NormalLaw law;
-    double radius_factor;          // R0^(2-3/m), for F_C
+    double radius_factor;          // the failure law's factor of F_C at this R0 (Weibull: R0^(2-3/m))
     double max_overlap_m = 0.0;
     Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
     double tangential_stiffness = 0.0;
@@ -150,7 +150,7 @@ class DemSystem {
   double law_scale_ = 1.0;
   TangentialLaw tangential_;
   TangentialLaw wall_tangential_;
-  const WeibullFailure* failure_ = nullptr;
+  const FailureLaw* failure_ = nullptr;
   const Weakening* weakening_ = nullptr;
 
   std::vector<PairContact> pairs_;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/units.hpp"
+#include "core/weibull_failure.hpp"
+
 namespace ugm {
 
 namespace {
@@ -45,8 +48,14 @@ void ModelRegistry::add_fragment_model(VariantInfo info, FragmentFactory factory
   fragment_models_.push_back({std::move(info), std::move(factory)});
 }
 
+void ModelRegistry::add_failure_law(VariantInfo info, FailureFactory factory) {
+  require_new_name(failure_laws_, "failure", info.name);
+  failure_laws_.push_back({std::move(info), std::move(factory)});
+}
+
 std::vector<VariantInfo> ModelRegistry::weakenings() const { return infos(weakenings_); }
 std::vector<VariantInfo> ModelRegistry::fragment_models() const { return infos(fragment_models_); }
+std::vector<VariantInfo> ModelRegistry::failure_laws() const { return infos(failure_laws_); }
 
 std::unique_ptr<Weakening> ModelRegistry::make_weakening(const std::string& name,
                                                          const ParameterSet& parameters) const {
@@ -58,9 +67,23 @@ std::unique_ptr<FragmentModel> ModelRegistry::make_fragment_model(const std::str
   return find_entry(fragment_models_, "fragment", name).factory(parameters);
 }
 
+std::unique_ptr<FailureLaw> ModelRegistry::make_failure_law(const std::string& name, const ParameterSet& parameters) const {
+  return find_entry(failure_laws_, "failure", name).factory(parameters);
+}
+
 ModelRegistry builtin_model_registry() {
-  constexpr double paper_cw = 0.3;  // Table 3 of the paper
+  // Table 3 of the paper
+  constexpr double paper_cw = 0.3, paper_sigma_w_MPa = 300.0, paper_m = 3.87;
   ModelRegistry registry;
+  registry.add_failure_law(
+      {WeibullFailure::registry_name,
+       "a particle fails at a contact when F >= sigma_F R0^2, sigma_F its Weibull strength at R0 (MODEL.md §5, eqs. 15-16)",
+       {{"sigma_w_MPa", paper_sigma_w_MPa}, {"m", paper_m}}},
+      [](const ParameterSet& given) -> std::unique_ptr<FailureLaw> {
+        const ParameterReader read(WeibullFailure::registry_name, given, {"sigma_w_MPa", "m"});
+        return std::make_unique<WeibullFailure>(
+            WeibullParameters{units::MPa_to_Pa(read.get("sigma_w_MPa", paper_sigma_w_MPa)), read.get("m", paper_m)});
+      });
   registry.add_weakening(
       {StiffnessReduction::registry_name,
        "E <- cw * E_initial at the first fracture; at most one fracture per particle (MODEL.md §6)",

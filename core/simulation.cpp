@@ -16,6 +16,7 @@
 #include "core/seeded_random.hpp"
 #include "core/sieve_analysis.hpp"
 #include "core/units.hpp"
+#include "core/weibull_failure.hpp"
 
 namespace ugm {
 
@@ -165,13 +166,13 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   DemSystem system(std::move(particles), material, mould, creeping_skin_m(d_min));
 
   const ModelRegistry registry = builtin_model_registry();
-  const WeibullFailure failure({units::MPa_to_Pa(parameters.sigma_w_MPa), parameters.m});
+  const auto failure = registry.make_failure_law(WeibullFailure::registry_name, {{"sigma_w_MPa", parameters.sigma_w_MPa}, {"m", parameters.m}});
   const auto weakening = registry.make_weakening(parameters.weakening, {{"cw", parameters.cw}});
   const auto fragments = registry.make_fragment_model(parameters.fragments, {});
   SeededRandom strength(options.strength_seed);
   std::vector<double> quantiles(result.n_particles);
   for (double& u : quantiles) u = strength.uniform_open();
-  if (parameters.breakage) system.enable_failure(failure, *weakening, quantiles);
+  if (parameters.breakage) system.enable_failure(*failure, *weakening, quantiles);
 
   LoadingSpec loading;
   loading.preload_N = units::kN_to_N(experiment.preload_kN);

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/units.hpp"
+
 namespace ugm {
 
 WeibullFailure::WeibullFailure(const WeibullParameters& parameters) : parameters_(parameters) {
@@ -42,6 +44,10 @@ double WeibullFailure::failure_probability(double stress_Pa, double effective_ra
   const double loaded_volume = effective_radius_m * effective_radius_m * effective_radius_m;
   return -std::expm1(-std::pow(stress_Pa / parameters_.weibull_stress_Pa, parameters_.weibull_modulus) *
                      loaded_volume / parameters_.reference_volume_m3);
+}
+
+ParameterSet WeibullFailure::parameters() const {
+  return {{"sigma_w_MPa", units::Pa_to_MPa(parameters_.weibull_stress_Pa)}, {"m", parameters_.weibull_modulus}};
 }
 
 double WeibullFailure::strength_factor(double quantile) const {

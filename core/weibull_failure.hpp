@@ -1,6 +1,9 @@
 #pragma once
 // Failure law of MODEL.md §5 (the paper's eqs. 15-16): a Weibull weakest-link failure stress per
-// particle, drawn once as a quantile u, turned into a critical force at each contact's R0.
+// particle, drawn once as a quantile u, turned into a critical force at each contact's R0. The base
+// law of the contact-failure role (core/failure_law.hpp).
+
+#include "core/failure_law.hpp"
 
 namespace ugm {
 
@@ -10,11 +13,15 @@ struct WeibullParameters {
   double reference_volume_m3 = 6.25e-3 * 6.25e-3 * 6.25e-3;  // Vref = (6.25 mm)^3, eq. 16
 };
 
-class WeibullFailure {
+class WeibullFailure final : public FailureLaw {
  public:
+  static constexpr const char* registry_name = "weibull";
   explicit WeibullFailure(const WeibullParameters& parameters);
+  std::string name() const override { return registry_name; }
+  // sigma_w in MPa, as the command line and the run database name it.
+  ParameterSet parameters() const override;
 
-  const WeibullParameters& parameters() const { return parameters_; }
+  const WeibullParameters& weibull_parameters() const { return parameters_; }
 
   // eq. 16 inverted at S = u: sigma_F = sigma_w [ -ln(1-u) Vref / R0^3 ]^(1/m).
   double failure_stress_Pa(double quantile, double effective_radius_m) const;
@@ -26,8 +33,8 @@ class WeibullFailure {
   // F_C factorises as strength_factor(u) * radius_factor(R0), so the hot loop can keep one number
   // per particle and one per contact and multiply: strength_factor = sigma_w (-ln(1-u) Vref)^(1/m),
   // radius_factor = R0^(2 - 3/m).
-  double strength_factor(double quantile) const;
-  double radius_factor(double effective_radius_m) const;
+  double strength_factor(double quantile) const override;
+  double radius_factor(double effective_radius_m) const override;
 
  private:
   WeibullParameters parameters_;
