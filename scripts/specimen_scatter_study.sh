@@ -22,24 +22,28 @@ experiment=single_35kN
 [[ $seeds =~ ^[0-9]+$ && $seeds -ge 3 ]] || { echo "usage: $0 [SEEDS >= 3]" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
 
-# The laboratory-like preparation is the default since issue 14; packing-v2 is spelled out.
-legacy="--layers 1 --strike-off 0 --levelling-plate-kPa 0 --handover-rms-speed-mm-per-s 0 --porosity-tolerance 0.0075"
+# The laboratory-like preparation is the default since issue 14 (packing-v4: stiffened in
+# sub-stages). The factors were measured one at a time on packing-v3 (the same, stiffened in
+# decades), so every ablation row spells packing-v3 out and keeps the runs it was recorded with;
+# packing-v2 is spelled out as well.
+v3="--stiffening-substages 1 --stiffening-steps 2500"
+legacy="--layers 1 --strike-off 0 --levelling-plate-kPa 0 --handover-rms-speed-mm-per-s 0 --porosity-tolerance 0.0075 $v3"
 # name | what changes | scatter options
 rows=(
   "packing-v2|packing-v2 (the default before issue 14): one pour, porosity to the highest sphere top, within 0.0075|$legacy"
-  "laboratory|laboratory-like (packing-v3, the default): 4 layers, top struck off at 0.25 d_max, 2.5 kPa levelling plate (19.6 N), settled towards 0.1 mm/s (rattlers: 1-10 mm/s), porosity within 0.002|"
-  "tolerance-0.0075|laboratory, but the porosity tuned to within 0.0075 only (as packing-v2)|--porosity-tolerance 0.0075"
-  "no-strike-off|laboratory, but the top not struck off|--strike-off 0"
-  "strike-off-0.2|laboratory, but struck off at 0.2 d_max|--strike-off 0.2"
-  "one-pour|laboratory, but filled in one pour|--layers 1"
-  "eight-layers|laboratory, but 8 layers|--layers 8"
-  "no-plate|laboratory, but no levelling plate (porosity to the highest top)|--levelling-plate-kPa 0"
-  "plate-6.4kPa|laboratory, but a 6.4 kPa levelling plate (50 N)|--levelling-plate-kPa 6.4"
-  "not-settled|laboratory, but handed over unsettled (the stiffening leaves 1-2 cm/s)|--handover-rms-speed-mm-per-s 0"
-  "bedded-5kN|laboratory, plus bedding in under 5 kN on the plate|--bedding-load-kN 5"
-  "fixed-mu-dep|laboratory, but mu_dep fixed at 0.505 for every seed (not tuned to the porosity)|--fixed-deposition-friction 0.505"
-  "head-10mm-s|laboratory, but the head at a fixed 10 mm/s (controlled: 30-160 mm/s)|--speed-mm-per-s 10"
-  "stiffening-substages|laboratory, but each decade of the stiffening in 10 steps of at most 500 (not thrown up)|--stiffening-substages 10 --stiffening-steps 500"
+  "laboratory|laboratory-like (packing-v4, the default): 4 layers, top struck off at 0.25 d_max, 2.5 kPa levelling plate (19.6 N), stiffened in 10 steps per decade of at most 500, settled towards 0.1 mm/s (rattlers: 1-10 mm/s), porosity within 0.002|"
+  "packing-v3|packing-v3 (the default from issue 14 to its sub-stages): laboratory, but stiffened in decades of at most 2500 steps; the rows below change one factor of it|$v3"
+  "tolerance-0.0075|packing-v3, but the porosity tuned to within 0.0075 only (as packing-v2)|--porosity-tolerance 0.0075 $v3"
+  "no-strike-off|packing-v3, but the top not struck off|--strike-off 0 $v3"
+  "strike-off-0.2|packing-v3, but struck off at 0.2 d_max|--strike-off 0.2 $v3"
+  "one-pour|packing-v3, but filled in one pour|--layers 1 $v3"
+  "eight-layers|packing-v3, but 8 layers|--layers 8 $v3"
+  "no-plate|packing-v3, but no levelling plate (porosity to the highest top)|--levelling-plate-kPa 0 $v3"
+  "plate-6.4kPa|packing-v3, but a 6.4 kPa levelling plate (50 N)|--levelling-plate-kPa 6.4 $v3"
+  "not-settled|packing-v3, but handed over unsettled (the stiffening leaves 1-2 cm/s)|--handover-rms-speed-mm-per-s 0 $v3"
+  "bedded-5kN|packing-v3, plus bedding in under 5 kN on the plate|--bedding-load-kN 5 $v3"
+  "fixed-mu-dep|packing-v3, but mu_dep fixed at 0.505 for every seed (not tuned to the porosity)|--fixed-deposition-friction 0.505 $v3"
+  "head-10mm-s|packing-v3, but the head at a fixed 10 mm/s (controlled: 30-160 mm/s)|--speed-mm-per-s 10 $v3"
 )
 
 report=$out/specimen-scatter.md
@@ -90,7 +94,7 @@ summarise() {
   echo "(every seed's curve, and u(Pmax) against the top's protrusion) is \`scatter_${experiment}_anatomy.png\`"
   echo "there."
   echo
-  echo "| row | preparation (one factor changed from the laboratory-like default) | deviation from the mean curve, median (range) | u(Pmax) mm | Bg % | top out mm | head | early | porosity at preload |"
+  echo "| row | preparation (one factor changed from packing-v3, the laboratory-like preparation stiffened in decades) | deviation from the mean curve, median (range) | u(Pmax) mm | Bg % | top out mm | head | early | porosity at preload |"
   echo "|---|---|---|---|---|---|---|---|---|"
 } > "$tmp"
 
@@ -160,7 +164,7 @@ done
   echo "| preparation | depositions tried | wall s | porosity | top out mm | handed over at mm/s |"
   echo "|---|---|---|---|---|---|"
 } >> "$tmp"
-for row in "packing-v2|$legacy" "laboratory|"; do
+for row in "packing-v2|$legacy" "packing-v3|$v3" "laboratory|"; do
   IFS='|' read -r name options <<< "$row"
   cache=$(mktemp -d)
   # shellcheck disable=SC2086
@@ -172,6 +176,11 @@ for row in "packing-v2|$legacy" "laboratory|"; do
 done
 echo >> "$tmp"
 echo "Machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores." >> "$tmp"
+# The reading (written by hand from these tables and the dense specimens' measurements) is kept.
+if [ -f "$report" ] && grep -q '^## Reading' "$report"; then
+  echo >> "$tmp"
+  sed -n '/^## Reading/,$p' "$report" >> "$tmp"
+fi
 mv "$tmp" "$report"
 trap - EXIT
 echo "wrote $report" >&2

@@ -6,7 +6,7 @@ set key autotitle columnhead noenhanced
 set grid
 set terminal pngcairo size 1400,560 noenhanced font 'Sans,10'
 set output 'scatter_single_35kN_anatomy.png'
-set multiplot layout 1,2 title 'single_35kN, 8 seeds (both): deviation from the mean curve, median over 56 triples 29 % (13-42 %)'
+set multiplot layout 1,2 title 'single_35kN, 8 seeds (both): deviation from the mean curve, median over 56 triples 37 % (9-64 %)'
 set xlabel 'compression (mm)'
 set ylabel 'force (kN)'
 set key off

@@ -6,11 +6,11 @@ set key autotitle columnhead noenhanced
 set grid
 set terminal pngcairo size 1400,560 noenhanced font 'Sans,10'
 set output 'scatter_single_35kN_anatomy.png'
-set multiplot layout 1,2 title 'single_35kN, 8 seeds (both): deviation from the mean curve, median over 56 triples 27 % (14-50 %)'
+set multiplot layout 1,2 title 'single_35kN, 16 seeds (both): deviation from the mean curve, median over 560 triples 34 % (8-78 %)'
 set xlabel 'compression (mm)'
 set ylabel 'force (kN)'
 set key off
-plot for [k=1:8] 'scatter_single_35kN_anatomy.csv' using 3:(strcol(1) eq 'curve' && $2 == k ? $4 : NaN) with lines lw 1.5 title sprintf('seed %d', k)
+plot for [k=1:16] 'scatter_single_35kN_anatomy.csv' using 3:(strcol(1) eq 'curve' && $2 == k ? $4 : NaN) with lines lw 1.5 title sprintf('seed %d', k)
 set xlabel 'top protrusion above the median surface (mm)'
 set ylabel 'compression at Pmax (mm)'
 plot 'scatter_single_35kN_anatomy.csv' using 5:(strcol(1) eq 'seed' ? $6 : NaN) with points pt 7 ps 1.2 lc rgb '#2040a0'
