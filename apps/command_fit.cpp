@@ -20,6 +20,7 @@
 #include "calib/paper_procedure.hpp"
 #include "calib/run_database.hpp"
 #include "core/atomic_file.hpp"
+#include "core/model_registry.hpp"
 #include "core/number_text.hpp"
 #include "core/safe_file_stem.hpp"
 #include "core/units.hpp"
@@ -28,12 +29,18 @@ namespace ugm::apps {
 
 namespace {
 
-// Short names a user may type: E, sigma_w, Cw.
-std::string canonical_name(std::string name) {
-  if (name == "E") return "E_GPa";
-  if (name == "sigma_w" || name == "sigmaw") return "sigma_w_MPa";
-  if (name == "Cw") return "cw";
-  return name;
+// A parameter's name from what a user typed: its name or an alias of the parameter table (E,
+// sigma_w, Cw); anything else is returned as typed, to be refused where it is used.
+std::string canonical_name(const std::string& typed) {
+  const ParameterDeclaration* d = builtin_model_registry().find_parameter(typed);
+  return d ? d->name : typed;
+}
+
+std::string names_fitted_by_default() {
+  std::string names;
+  for (const ParameterDeclaration& d : ModelParameters().declarations())
+    if (d.fitted_by_default) names += (names.empty() ? "" : ",") + d.name;
+  return names;
 }
 
 std::pair<std::string, std::string> split_assignment(const std::string& text, const std::string& option) {
@@ -53,9 +60,10 @@ double parse_number(const std::string& text, const std::string& context) {
 struct FitOptions {
   std::vector<std::string> experiments;
   std::string experiments_root = "experiments";
-  std::string fit = "E_GPa,sigma_w_MPa,cw";
+  std::string fit = names_fitted_by_default();
   std::vector<std::string> set, start, bounds;
   std::string params;
+  std::string failure, weakening, fragments;  // empty: the --params file's, else the base model's
   FitSpec spec;
   std::string procedure = "joint";
   double initial_part_kN = 5.0;
@@ -94,10 +102,16 @@ void draw_fit(const Experiment& e, const ExperimentFit& part, const FitResult& r
     std::snprintf(title, sizeof title, "fitted, seed %zu (Bg %.2f %%)", k + 1, part.best_runs[k].bg_percent);
     series += ", \\\n  '' using 2:(strcol(1) eq '" + id + "' ? $3 : NaN) with lines lw 1.5 title " + gnuplot_string(title);
   }
-  const auto& p = r.json["parameters"];
-  char title[256];
-  std::snprintf(title, sizeof title, "%s fit: E %.1f GPa, sigma_w %.0f MPa, Cw %.3f; Bg measured %.2f %%, simulated %.2f %%", e.id.c_str(),
-                p["E_GPa"]["value"].get<double>(), p["sigma_w_MPa"]["value"].get<double>(), p["cw"]["value"].get<double>(),
+  std::string fitted;
+  for (const auto& [key, value] : r.json["parameters"].items()) {
+    const ParameterDeclaration* d = builtin_model_registry().find_parameter(key);
+    if (!d || !value.is_object() || !value.value("fitted", false)) continue;
+    char text[96];
+    std::snprintf(text, sizeof text, "%s %.4g%s", d->symbol.c_str(), value["value"].get<double>(), d->unit.empty() ? "" : (" " + d->unit).c_str());
+    fitted += (fitted.empty() ? "" : ", ") + std::string(text);
+  }
+  char title[400];
+  std::snprintf(title, sizeof title, "%s fit: %s; Bg measured %.2f %%, simulated %.2f %%", e.id.c_str(), fitted.c_str(),
                 part.targets.bg_mean_percent, bg_simulated);
   figure.script_body = "set title " + gnuplot_string(title) + " noenhanced\n"
                        "set xlabel 'compression u_z (mm)'\nset ylabel 'P_z (kN)'\nset key left top\n"
@@ -121,30 +135,33 @@ void run(FitOptions o) {
                                 (o.name.empty() ? "; the experiment ids joined are too long, give --name" : ""));
   FitSpec spec = o.spec;
   if (!o.params.empty()) spec.start = parameters_from_fit_file(o.params);
+  if (!o.failure.empty()) spec.start.failure = o.failure;
+  if (!o.weakening.empty()) spec.start.weakening = o.weakening;
+  if (!o.fragments.empty()) spec.start.fragments = o.fragments;
   spec.fit.clear();
   for (std::size_t a = 0, b; a <= o.fit.size(); a = b + 1) {
     b = o.fit.find(',', a);
     if (b == std::string::npos) b = o.fit.size();
     const std::string name = canonical_name(o.fit.substr(a, b - a));
     if (name.empty()) continue;
-    parameter_value(spec.start, name);  // unknown names fail here
+    spec.start.value(name);  // unknown names fail here
     spec.fit.push_back(name);
   }
   for (const auto& text : o.set) {
     const auto [name, value] = split_assignment(text, "--set");
     if (std::find(spec.fit.begin(), spec.fit.end(), name) != spec.fit.end())
       throw std::invalid_argument("--set " + text + ": " + name + " is fitted; use --start to choose where the fit starts");
-    parameter_value(spec.start, name) = parse_number(value, "--set " + text);
+    spec.start.set(name, parse_number(value, "--set " + text));
   }
   for (const auto& text : o.start) {
     const auto [name, value] = split_assignment(text, "--start");
-    parameter_value(spec.start, name) = parse_number(value, "--start " + text);
+    spec.start.set(name, parse_number(value, "--start " + text));
   }
   for (const auto& text : o.bounds) {
     const auto [name, range] = split_assignment(text, "--bounds");
     const auto colon = range.find(':');
     if (colon == std::string::npos) throw std::invalid_argument("--bounds '" + text + "': expected NAME=LOWER:UPPER");
-    parameter_value(spec.start, name);
+    spec.start.value(name);  // unknown names fail here
     spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
   }
   spec.validate();
@@ -174,7 +191,7 @@ void run(FitOptions o) {
         return;
       }
       std::string best;
-      for (const auto& name : spec.fit) best += " " + name + " " + number_text(std::round(parameter_value(f.best, name) * 1000) / 1000);
+      for (const auto& name : spec.fit) best += " " + name + " " + number_text(std::round(f.best.value(name) * 1000) / 1000);
       std::fprintf(stderr, "[%s %d/%d] objective %.3f, best %.3f at%s; %.0f s, ETA <= %.0f s\n", f.stage.c_str(), f.evaluation,
                    f.max_evaluations, f.objective, f.best_objective, best.c_str(), f.elapsed_s, per_eval * remaining);
     };
@@ -246,7 +263,7 @@ void add_fit_command(CLI::App& app) {
       ->required();
   cmd->add_option("--name", o->name, "name of the result, fit_<name>.json (default: the experiment ids joined by _and_)");
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
-  cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu)")
+  cmd->add_option("--fit", o->fit, "parameters to fit, comma-separated (" + builtin_model_registry().parameter_names_text() + ")")
       ->capture_default_str()
       ->each([o](const std::string&) { o->fit_given = true; });
   cmd->add_option("--procedure", o->procedure,
@@ -262,6 +279,9 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--start", o->start, "start point of a fitted parameter, NAME=VALUE (default: the paper's Table 3)");
   cmd->add_option("--bounds", o->bounds, "bounds of a fitted parameter, NAME=LOWER:UPPER");
   cmd->add_option("--params", o->params, "start from a previous result file (fit_*.json)");
+  cmd->add_option("--failure", o->failure, "contact failure variant (default: the --params file's, else the base model's)");
+  cmd->add_option("--weakening", o->weakening, "weakening variant (its own parameters can then be fitted, --fit NAME)");
+  cmd->add_option("--fragments", o->fragments, "fragment variant of the sieve analysis");
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs averaged per parameter point (common random numbers)")->capture_default_str();
   cmd->add_option("--algorithm", o->spec.algorithm, "local search: bobyqa, sbplx, cobyla, neldermead")->capture_default_str();
   cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");

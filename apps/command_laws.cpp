@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "apps/commands.hpp"
+#include "apps/model_options.hpp"
 #include "apps/gnuplot_figure.hpp"
 #include "core/contact_pair.hpp"
 #include "core/normal_law.hpp"
@@ -24,14 +25,10 @@ namespace ugm::apps {
 namespace {
 
 struct LawsOptions {
-  double E_GPa = 45.0;
-  double nu = 0.15;
-  double mu = 0.7;
+  ModelParameters parameters;  // E, nu, mu, sigma_w and m of the parameter table
   double diameter_mm = 13.0;
   double partner_diameter_mm = 13.0;
   bool wall = false;
-  double sigma_w_MPa = 300.0;
-  double m = 3.87;
   double force_bound_kN = 35.0;
   std::string out;
   bool json = false;
@@ -64,15 +61,17 @@ std::string format_mm(double metres) {
 }
 
 void run(const LawsOptions& o) {
-  const ElasticSolid particle{units::GPa_to_Pa(o.E_GPa), o.nu};
+  o.parameters.validate();
+  const ModelParameters& p = o.parameters;
+  const ElasticSolid particle{units::GPa_to_Pa(p.value("E_GPa")), p.value("nu")};
   const double radius = units::mm_to_m(o.diameter_mm) / 2.0;
   const double r0 = o.wall ? effective_radius_against_wall(radius)
                            : effective_radius(radius, units::mm_to_m(o.partner_diameter_mm) / 2.0);
   const double e_eff = o.wall ? effective_modulus_against_wall(particle) : effective_modulus(particle, particle);
   const NormalLaw law(r0, e_eff);
-  const TangentialLaw tangential(o.nu, o.mu);
+  const TangentialLaw tangential(p.value("nu"), p.value("mu"));
   const ContactStiffnessBound bound = max_contact_stiffness(law, tangential, units::kN_to_N(o.force_bound_kN));
-  const WeibullFailure failure({units::MPa_to_Pa(o.sigma_w_MPa), o.m});
+  const WeibullFailure failure({units::MPa_to_Pa(p.value("sigma_w_MPa")), p.value("m")});
 
   const nlohmann::ordered_json out = {
       {"contact", o.wall ? "particle-wall" : "particle-particle"},
@@ -110,14 +109,11 @@ void run(const LawsOptions& o) {
 void add_laws_command(CLI::App& app) {
   auto options = std::make_shared<LawsOptions>();
   CLI::App* cmd = app.add_subcommand("laws", "Numbers of the contact and failure laws at one contact; --out draws the normal law");
-  cmd->add_option("--E-GPa", options->E_GPa, "particle Young's modulus (GPa)")->capture_default_str();
-  cmd->add_option("--nu", options->nu, "Poisson ratio")->capture_default_str();
-  cmd->add_option("--mu", options->mu, "friction coefficient")->capture_default_str();
+  for (const char* name : {"E_GPa", "nu", "mu"}) add_model_parameter_option(*cmd, options->parameters, name);
   cmd->add_option("--diameter-mm", options->diameter_mm, "particle diameter (mm)")->capture_default_str();
   cmd->add_option("--partner-diameter-mm", options->partner_diameter_mm, "diameter of the other particle (mm)")->capture_default_str();
   cmd->add_flag("--wall", options->wall, "contact with a rigid wall instead of a particle");
-  cmd->add_option("--sigma-w-MPa", options->sigma_w_MPa, "Weibull stress (MPa)")->capture_default_str();
-  cmd->add_option("--m", options->m, "Weibull modulus")->capture_default_str();
+  for (const char* name : {"sigma_w_MPa", "m"}) add_model_parameter_option(*cmd, options->parameters, name);
   cmd->add_option("--force-bound-kN", options->force_bound_kN, "largest contact force for the stiffness bound (kN)")->capture_default_str();
   cmd->add_option("--out", options->out, "folder for normal_law.{csv,gp,png}");
   cmd->add_flag("--json", options->json, "print one JSON object");

@@ -77,8 +77,8 @@ void add_prepare_command(CLI::App& app) {
   cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a folder")->required();
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   cmd->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
-  cmd->add_option("--mu", o->parameters.mu, "particle-particle friction restored after deposition")->capture_default_str();
-  cmd->add_option("--mu-wall", o->parameters.mu_wall, "particle-wall friction restored after deposition")->capture_default_str();
+  add_model_parameter_option(*cmd, o->parameters, "mu", "particle-particle friction restored after deposition");
+  add_model_parameter_option(*cmd, o->parameters, "mu_wall", "particle-wall friction restored after deposition");
   add_preparation_options(*cmd, o->run.preparation);
   add_threads_option(*cmd, o->run.threads, "OpenMP threads (default: all)");
   cmd->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();

@@ -391,8 +391,8 @@ void run(const ReproductionOptions& o) {
   std::ostringstream md;
   md << "# The paper's findings beside the toolkit's\n\n"
      << "Made by `ugmcalib report reproduction --params " << o.params << "` (build " << build_version() << ", " << physics_version
-     << "). Parameters: the fit file's (" << fit.value("experiment", "") << "): E " << fmt("%.1f", parameters.E_GPa) << " GPa, sigma_w "
-     << fmt("%.0f", parameters.sigma_w_MPa) << " MPa, Cw " << fmt("%.2f", parameters.cw) << ", m " << fmt("%g", parameters.m) << ". Seeds: "
+     << "). Parameters: the fit file's (" << fit.value("experiment", "") << "): E " << fmt("%.1f", parameters.value("E_GPa")) << " GPa, sigma_w "
+     << fmt("%.0f", parameters.value("sigma_w_MPa")) << " MPa, Cw " << fmt("%.2f", parameters.value("cw")) << ", m " << fmt("%g", parameters.value("m")) << ". Seeds: "
      << o.seeds << " per single-size experiment, " << o.gradation_seeds << " per dense one (15 000 particles each); sensitivity "
      << o.sensitivity_seeds << " seeds at x(1 +- " << o.sensitivity_step << "); scatter " << o.scatter_seeds << " strength seeds per m. "
      << simulated << " DEM runs simulated, " << reused << " reused from the run database (" << db_path.string() << "). Every number is also in `"

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/commands.hpp"
+#include "core/model_registry.hpp"
 #include "apps/model_options.hpp"
 #include "calib/run_queries.hpp"
 #include "core/units.hpp"
@@ -42,7 +43,7 @@ void add_filter_options(CLI::App& cmd, FilterOptions& o) {
   cmd.add_option("--status", o.status, "running, done, failed or interrupted");
   cmd.add_option("--packing-seed", o.packing_seed, "only this packing seed");
   cmd.add_option("--strength-seed", o.strength_seed, "only this strength seed");
-  cmd.add_option("--param", o.parameters, "parameter range NAME=MIN:MAX or NAME=VALUE (E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu); repeatable");
+  cmd.add_option("--param", o.parameters, "parameter range NAME=MIN:MAX or NAME=VALUE (" + builtin_model_registry().parameter_names_text() + "); repeatable");
   cmd.add_option("--since", o.since, "started at or after this UTC date/time (e.g. 2026-12-14)");
   cmd.add_option("--until", o.until, "started before this UTC date/time");
   cmd.add_option("--limit", o.limit, "most rows, newest first (0: all)")->capture_default_str();
@@ -65,16 +66,27 @@ std::string number_or_dash(const std::optional<double>& v, const char* format) {
   return text;
 }
 
+// The base model's parameters, in key order: the columns of the listing and the CSV (a variant's
+// own parameters are in the JSON listing).
+std::vector<ParameterDeclaration> listed_parameters() { return ModelParameters().declarations(); }
+
+double recorded(const nlohmann::json& parameters, const ParameterDeclaration& d) {
+  return parameters.contains(d.name) ? parameters[d.name].get<double>() : d.default_value;
+}
+
 void print_rows(const std::vector<RunRow>& rows) {
-  std::printf("%6s %-14s %-11s %-20s %7s %7s %5s %5s %6s %6s %8s %8s %9s %8s\n", "id", "experiment", "status", "started (UTC)", "E GPa",
-              "sw MPa", "cw", "m", "pseed", "sseed", "Bg %", "peak kN", "u@peak mm", "wall s");
-  for (const RunRow& r : rows)
-    std::printf("%6lld %-14s %-11s %-20s %7.4g %7.4g %5.3g %5.3g %6lld %6lld %8s %8s %9s %8s\n", static_cast<long long>(r.id),
-                r.experiment_id.c_str(), r.status.c_str(), r.started_at.substr(0, 19).c_str(), r.parameters["E_GPa"].get<double>(),
-                r.parameters["sigma_w_MPa"].get<double>(), r.parameters["cw"].get<double>(), r.parameters["m"].get<double>(),
-                static_cast<long long>(r.packing_seed), static_cast<long long>(r.strength_seed), number_or_dash(r.bg_percent, "%.3f").c_str(),
-                number_or_dash(r.peak_force_kN, "%.2f").c_str(), number_or_dash(r.compression_at_peak_mm, "%.3f").c_str(),
-                number_or_dash(r.wall_s, "%.1f").c_str());
+  const std::vector<ParameterDeclaration> listed = listed_parameters();
+  std::printf("%6s %-14s %-11s %-20s", "id", "experiment", "status", "started (UTC)");
+  for (const auto& d : listed) std::printf(" %8s", d.name.substr(0, 8).c_str());
+  std::printf(" %6s %6s %8s %8s %9s %8s\n", "pseed", "sseed", "Bg %", "peak kN", "u@peak mm", "wall s");
+  for (const RunRow& r : rows) {
+    std::printf("%6lld %-14s %-11s %-20s", static_cast<long long>(r.id), r.experiment_id.c_str(), r.status.c_str(),
+                r.started_at.substr(0, 19).c_str());
+    for (const auto& d : listed) std::printf(" %8.4g", recorded(r.parameters, d));
+    std::printf(" %6lld %6lld %8s %8s %9s %8s\n", static_cast<long long>(r.packing_seed), static_cast<long long>(r.strength_seed),
+                number_or_dash(r.bg_percent, "%.3f").c_str(), number_or_dash(r.peak_force_kN, "%.2f").c_str(),
+                number_or_dash(r.compression_at_peak_mm, "%.3f").c_str(), number_or_dash(r.wall_s, "%.1f").c_str());
+  }
 }
 
 nlohmann::ordered_json curve_json(RunDatabase& db, std::int64_t id) {
@@ -192,16 +204,22 @@ void add_runs_command(CLI::App& app) {
       std::cout << out.dump(2) << "\n";
       return;
     }
-    std::printf("run_id,experiment,status,E_GPa,sigma_w_MPa,cw,m,mu,mu_wall,nu,packing_seed,strength_seed,bg_percent,compression_mm,force_kN\n");
+    const std::vector<ParameterDeclaration> listed = listed_parameters();
+    std::string header = "run_id,experiment,status";
+    for (const auto& d : listed) header += "," + d.name;
+    std::printf("%s,packing_seed,strength_seed,bg_percent,compression_mm,force_kN\n", header.c_str());
     for (const auto& r : rows) {
       const RecordedCurve c = recorded_curve(db, r.id, false);
-      const auto& p = r.parameters;
+      std::string values;
+      for (const auto& d : listed) {
+        char v[40];
+        std::snprintf(v, sizeof v, ",%.17g", recorded(r.parameters, d));
+        values += v;
+      }
       for (std::size_t k = 0; k < c.force_N.size(); ++k)
-        std::printf("%lld,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%lld,%s,%.9g,%.9g\n", static_cast<long long>(r.id),
-                    r.experiment_id.c_str(), r.status.c_str(), p["E_GPa"].get<double>(), p["sigma_w_MPa"].get<double>(), p["cw"].get<double>(),
-                    p["m"].get<double>(), p["mu"].get<double>(), p["mu_wall"].get<double>(), p["nu"].get<double>(),
-                    static_cast<long long>(r.packing_seed), static_cast<long long>(r.strength_seed), number_or_dash(r.bg_percent, "%.17g").c_str(),
-                    units::m_to_mm(c.compression_m[k]), units::N_to_kN(c.force_N[k]));
+        std::printf("%lld,%s,%s%s,%lld,%lld,%s,%.9g,%.9g\n", static_cast<long long>(r.id), r.experiment_id.c_str(), r.status.c_str(),
+                    values.c_str(), static_cast<long long>(r.packing_seed), static_cast<long long>(r.strength_seed),
+                    number_or_dash(r.bg_percent, "%.17g").c_str(), units::m_to_mm(c.compression_m[k]), units::N_to_kN(c.force_N[k]));
     }
   });
 

@@ -14,20 +14,37 @@
 
 namespace ugm::apps {
 
+namespace {
+std::string default_text(const ParameterDeclaration& d) {
+  return number_text(d.default_value) + (d.unit.empty() ? "" : " " + d.unit);
+}
+
+std::string variant_list(const std::vector<VariantInfo>& variants) {
+  std::string names;
+  for (const auto& v : variants) names += (names.empty() ? "" : ", ") + v.name;
+  return names;
+}
+}  // namespace
+
+void add_model_parameter_option(CLI::App& cmd, ModelParameters& p, const std::string& name, const std::string& description) {
+  const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
+  if (!d) throw std::logic_error("add_model_parameter_option: " + name + " is not in the parameter table");
+  cmd.add_option_function<double>(d->option_flag(), [&p, name = d->name](double v) { p.set(name, v); },
+                                  (description.empty() ? d->meaning : description) + " (default " + default_text(*d) + ")");
+}
+
 void add_model_parameter_options(CLI::App& cmd, ModelParameters& p) {
-  cmd.add_option("--E-GPa", p.E_GPa, "particle Young's modulus")->capture_default_str();
-  cmd.add_option("--sigma-w-MPa", p.sigma_w_MPa, "Weibull stress")->capture_default_str();
-  cmd.add_option("--cw", p.cw, "stiffness reduction after fracture, 0 < cw <= 1")->capture_default_str();
-  cmd.add_option("--m", p.m, "Weibull modulus")->capture_default_str();
-  cmd.add_option("--mu", p.mu, "particle-particle friction")->capture_default_str();
-  cmd.add_option("--mu-wall", p.mu_wall, "particle-wall friction")->capture_default_str();
-  cmd.add_option("--nu", p.nu, "Poisson ratio")->capture_default_str();
-  const ModelRegistry registry = builtin_model_registry();
-  std::string weakenings, fragments;
-  for (const auto& v : registry.weakenings()) weakenings += (weakenings.empty() ? "" : ", ") + v.name;
-  for (const auto& v : registry.fragment_models()) fragments += (fragments.empty() ? "" : ", ") + v.name;
-  cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + weakenings)->capture_default_str();
-  cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + fragments)->capture_default_str();
+  const ModelRegistry& registry = builtin_model_registry();
+  // One flag per parameter of the table, each variant's own included (validate() refuses one that
+  // the variants chosen do not read).
+  for (const ParameterDeclaration& d : registry.all_parameters()) {
+    const std::string owners = registry.is_base_parameter(d.name) ? "" : "; read by " + registry.declared_by(d.name);
+    add_model_parameter_option(cmd, p, d.name, d.meaning + (d.unit.empty() ? "" : " (" + d.unit + ")") + ", " + d.expected() + owners);
+  }
+  cmd.add_option("--failure", p.failure, "contact failure: " + variant_list(registry.failure_laws()))->capture_default_str();
+  cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + variant_list(registry.weakenings()))->capture_default_str();
+  cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + variant_list(registry.fragment_models()))
+      ->capture_default_str();
   cmd.add_flag("!--no-breakage", p.breakage, "no contact ever fails (E alone shapes the curve)");
 }
 

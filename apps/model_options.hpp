@@ -14,8 +14,12 @@ class Validator;
 
 namespace ugm::apps {
 
-// --E-GPa, --sigma-w-MPa, --cw, --m, --mu, --mu-wall, --nu, --weakening, --fragments.
+// A flag per parameter of the registry's table (--E-GPa, --sigma-w-MPa, --cw, ..., each variant's
+// own), --failure, --weakening, --fragments, --no-breakage.
 void add_model_parameter_options(CLI::App& command, ModelParameters& parameters);
+// One parameter's flag, for a command that takes only some (prepare: the frictions).
+void add_model_parameter_option(CLI::App& command, ModelParameters& parameters, const std::string& name,
+                                const std::string& description = "");
 
 // --threads N: at least 1; above the hardware threads it is capped there with a warning on stderr
 // (more threads than cores only wait for each other: 1000 made a 0.3 s run take a minute).

@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
   if (experiment_dir.empty()) {
     fs::create_directories(scratch);
     ugm::SynthSpec truth = ugm::default_synth_spec(4);
-    truth.parameters.E_GPa = 30.0, truth.parameters.sigma_w_MPa = 220.0, truth.parameters.cw = 0.5;
+    truth.parameters.set("E_GPa", 30.0);
+    truth.parameters.set("sigma_w_MPa", 220.0);
+    truth.parameters.set("cw", 0.5);
     truth.run.cache_dir = scratch / "cache";
     experiment_dir = scratch / "data";
     if (!fs::exists(experiment_dir / "experiment.json"))
@@ -86,7 +88,7 @@ int main(int argc, char** argv) {
           std::snprintf(text, sizeof text, " n/i");
         } else {
           std::snprintf(text, sizeof text, " %.1f",
-                        std::abs(p[name]["value"].get<double>() - ugm::parameter_value(truth, name)) / p[name]["stderr"].get<double>());
+                        std::abs(p[name]["value"].get<double>() - truth.value(name)) / p[name]["stderr"].get<double>());
         }
         distance += text;
       }

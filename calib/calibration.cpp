@@ -1,5 +1,7 @@
 #include "calib/calibration.hpp"
 
+#include "core/model_registry.hpp"
+
 #include <nlopt.hpp>
 
 #include <gsl/gsl_cdf.h>
@@ -154,46 +156,29 @@ class SeedEvaluator {
 // A point's identity for the memo: every fittable value and whether contacts may fail.
 std::vector<double> memo_key(const ModelParameters& p) {
   std::vector<double> key;
-  for (const auto& name : fittable_parameter_names()) key.push_back(parameter_value(p, name));
+  for (const auto& d : p.declarations()) key.push_back(p.value(d.name));
   key.push_back(p.breakage ? 1.0 : 0.0);
   return key;
 }
 
 }  // namespace
 
-const std::vector<std::string>& fittable_parameter_names() {
-  static const std::vector<std::string> names{"E_GPa", "sigma_w_MPa", "cw", "m", "mu", "mu_wall", "nu"};
-  return names;
-}
-
-double& parameter_value(ModelParameters& p, const std::string& name) {
-  if (name == "E_GPa") return p.E_GPa;
-  if (name == "sigma_w_MPa") return p.sigma_w_MPa;
-  if (name == "cw") return p.cw;
-  if (name == "m") return p.m;
-  if (name == "mu") return p.mu;
-  if (name == "mu_wall") return p.mu_wall;
-  if (name == "nu") return p.nu;
-  throw std::invalid_argument("unknown parameter '" + name + "'; expected one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu");
-}
-
-double parameter_value(const ModelParameters& p, const std::string& name) { return parameter_value(const_cast<ModelParameters&>(p), name); }
-
 Bounds default_bounds(const std::string& name) {
-  if (name == "E_GPa") return {5.0, 150.0};
-  if (name == "sigma_w_MPa") return {50.0, 1000.0};
-  if (name == "cw") return {0.02, 1.0};
-  if (name == "m") return {1.0, 10.0};
-  if (name == "mu" || name == "mu_wall") return {0.0, 1.2};
-  if (name == "nu") return {0.0, 0.45};
-  throw std::invalid_argument("unknown parameter '" + name + "'; expected one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu");
+  const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
+  if (!d) throw std::invalid_argument("unknown parameter '" + name + "'; expected one of " + builtin_model_registry().parameter_names_text());
+  return {d->search_lower, d->search_upper};
 }
 
 void FitSpec::validate() const {
   if (fit.empty()) throw std::invalid_argument("--fit: no parameter to fit; expected e.g. E_GPa,sigma_w_MPa,cw");
   for (std::size_t i = 0; i < fit.size(); ++i) {
     const Bounds b = bounds_of(*this, fit[i]);
-    const double x = parameter_value(start, fit[i]);
+    const auto chosen = start.declarations();
+    if (std::none_of(chosen.begin(), chosen.end(), [&](const ParameterDeclaration& d) { return d.name == fit[i]; }))
+      throw std::invalid_argument("--fit " + fit[i] + ": not a parameter of the model chosen (failure " + start.failure + ", weakening " +
+                                  start.weakening + ", fragments " + start.fragments + "); it belongs to " +
+                                  builtin_model_registry().declared_by(fit[i]));
+    const double x = start.value(fit[i]);
     if (!(b.lower < b.upper))
       throw std::invalid_argument("bounds of " + fit[i] + ": [" + number_text(b.lower) + ", " + number_text(b.upper) + "]; expected lower < upper");
     if (x < b.lower || x > b.upper)
@@ -204,7 +189,7 @@ void FitSpec::validate() const {
   }
   for (const auto& [name, _] : bounds)
     if (std::find(fit.begin(), fit.end(), name) == fit.end()) {
-      parameter_value(start, name);  // unknown names fail here
+      start.value(name);  // unknown names fail here
     }
   start.validate();
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
@@ -251,7 +236,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   auto to_parameters = [&](const std::vector<double>& x) {
     ModelParameters p = spec.start;
     for (std::size_t i = 0; i < n; ++i)
-      parameter_value(p, spec.fit[i]) = bounds[i].lower + std::clamp(x[i], 0.0, 1.0) * (bounds[i].upper - bounds[i].lower);
+      p.set(spec.fit[i], bounds[i].lower + std::clamp(x[i], 0.0, 1.0) * (bounds[i].upper - bounds[i].lower));
     return p;
   };
 
@@ -333,7 +318,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   best_objective = evaluate(spec.start, "start", /*pool_seed_scatter=*/true).residuals.sum_of_squares();
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
-    x[i] = (parameter_value(spec.start, spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
+    x[i] = (spec.start.value(spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
   best_x = x;  // the start point stands until a search finds better (or when max_evals is 0)
   try {
     int local_evals = spec.max_evals;
@@ -381,12 +366,12 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   std::vector<double> steps(n);
   stage = "jacobian";
   for (std::size_t i = 0; i < n; ++i) {
-    const double value = parameter_value(best, spec.fit[i]);
+    const double value = best.value(spec.fit[i]);
     double h = spec.jacobian_step_relative * std::max(std::abs(value), 0.05 * (bounds[i].upper - bounds[i].lower));
     ModelParameters plus = best, minus = best;
     double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
-    parameter_value(plus, spec.fit[i]) = hi;
-    parameter_value(minus, spec.fit[i]) = lo;
+    plus.set(spec.fit[i], hi);
+    minus.set(spec.fit[i], lo);
     const Residuals& rp = evaluate(plus, "jacobian").residuals;
     const Residuals& rm = evaluate(minus, "jacobian").residuals;
     for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / (hi - lo);
@@ -430,9 +415,10 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   nlohmann::ordered_json parameters;
   std::vector<std::string> warnings;
   std::vector<double> stderrs(n, HUGE_VAL);
-  for (const auto& name : fittable_parameter_names()) {
+  for (const ParameterDeclaration& declared : best.declarations()) {
+    const std::string& name = declared.name;
     const auto pos = std::find(spec.fit.begin(), spec.fit.end(), name);
-    const double value = parameter_value(best, name);
+    const double value = best.value(name);
     if (pos == spec.fit.end()) {
       parameters[name] = {{"value", value}, {"fitted", false}, {"stderr", nullptr}, {"ci95", nullptr}};
       continue;
@@ -455,6 +441,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
                          "; its value is the optimiser's last point, not a measurement");
     }
   }
+  if (best.failure != builtin_model_registry().base_variant(ModelRole::failure)) parameters["failure"] = best.failure;
   parameters["weakening"] = best.weakening;
   parameters["fragments"] = best.fragments;
   nlohmann::ordered_json correlation = nlohmann::ordered_json::array();

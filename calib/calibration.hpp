@@ -18,15 +18,11 @@
 
 namespace ugm {
 
-// The parameters a fit may move, by their names in ModelParameters::to_json.
-const std::vector<std::string>& fittable_parameter_names();
-double& parameter_value(ModelParameters& p, const std::string& name);  // throws on an unknown name
-double parameter_value(const ModelParameters& p, const std::string& name);
-
 struct Bounds {
   double lower, upper;
 };
-// Physical defaults: E 5-150 GPa, sigma_w 50-1000 MPa, Cw 0.02-1, m 1-10, mu and mu_wall 0-1.2, nu 0-0.45.
+// The search bounds the registry's parameter table declares (E 5-150 GPa, sigma_w 50-1000 MPa, Cw
+// 0.02-1, ...); throws on a name nothing declares. Every parameter of the chosen model may be fitted.
 Bounds default_bounds(const std::string& name);
 
 struct FitSpec {

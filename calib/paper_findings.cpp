@@ -197,8 +197,10 @@ SensitivityStudy parameter_sensitivity(const std::filesystem::path& database, co
     ParameterSensitivity s;
     s.parameter = name;
     ModelParameters low = parameters, high = parameters;
-    s.low = parameter_value(low, name) *= 1.0 - relative_step;
-    s.high = parameter_value(high, name) *= 1.0 + relative_step;
+    s.low = parameters.value(name) * (1.0 - relative_step);
+    s.high = parameters.value(name) * (1.0 + relative_step);
+    low.set(name, s.low);
+    high.set(name, s.high);
     const SeedRuns a = simulate_seeds(database, experiment, low, seeds_and_run);
     const SeedRuns b = simulate_seeds(database, experiment, high, seeds_and_run);
     study.simulated += a.simulated + b.simulated;

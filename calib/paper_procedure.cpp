@@ -105,7 +105,7 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
   const FitResult r1 = run_fit(database, initial_part, s1, prefixed(progress, "stage 1, E (breakage off)"));
 
   // Stage 2: sigma_w and Cw on Bg and the upper curve, E from stage 1.
-  s2.start.E_GPa = r1.best.E_GPa;
+  s2.start.set("E_GPa", r1.best.value("E_GPa"));
   const FitResult r2 = run_fit(database, experiment, s2, prefixed(progress, "stage 2, sigma_w and Cw"));
 
   // Stage 3: the joint uncertainty of the staged answer on the full objective (no search).
@@ -130,10 +130,10 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
   int reused = r1.runs_reused + r2.runs_reused + result.runs_reused;
   for (std::size_t k = 0; k < spec.m_candidates.size(); ++k) {
     ModelParameters p = result.best;
-    p.m = spec.m_candidates[k];
+    p.set("m", spec.m_candidates[k]);
     if (progress) {
       FitProgress f;
-      f.stage = "stage 4, m from seed scatter: m " + number_text(p.m);
+      f.stage = "stage 4, m from seed scatter: m " + number_text(p.value("m"));
       f.evaluation = static_cast<int>(k);
       f.max_evaluations = static_cast<int>(spec.m_candidates.size());
       f.best = p;
@@ -148,7 +148,7 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
     const BgSpread spread = bg_spread(bg);
     seed_sd.push_back(spread.stddev_percent);
     seed_mean.push_back(spread.mean_percent);
-    table.push_back({{"m", p.m}, {"bg_mean_percent", seed_mean.back()}, {"bg_seed_sd_percent", seed_sd.back()},
+    table.push_back({{"m", p.value("m")}, {"bg_mean_percent", seed_mean.back()}, {"bg_seed_sd_percent", seed_sd.back()},
                      {"bg_min_percent", *std::min_element(bg.begin(), bg.end())}, {"bg_max_percent", *std::max_element(bg.begin(), bg.end())},
                      {"run_ids", runs.run_ids}});
   }
@@ -174,13 +174,13 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
       {"repetitions", result.targets.bg_repetitions},
       {"estimate", bound_text(at)},
       {"ci95", {bound_text(lo), bound_text(hi)}},
-      {"m_used_by_the_parameter_set", result.best.m},
+      {"m_used_by_the_parameter_set", result.best.value("m")},
       {"candidates", table}};
   std::vector<std::string> warnings = result.json["warnings"].get<std::vector<std::string>>();
   if (lo.below || hi.above || (n <= 3))
     warnings.push_back("m is poorly pinned by the seed scatter: the 95 % interval of the measured Bg spread of " +
                        std::to_string(result.targets.bg_repetitions) + " repetitions maps to m from " + bound_text(lo).dump() + " to " +
-                       bound_text(hi).dump() + "; the parameter set keeps m = " + number_text(result.best.m));
+                       bound_text(hi).dump() + "; the parameter set keeps m = " + number_text(result.best.value("m")));
 
   nlohmann::ordered_json& out = result.json;
   out["procedure"] = "paper";

@@ -105,6 +105,14 @@ ALTER TABLE runs ADD COLUMN fracture_points INTEGER;
 )sql"};
 static_assert(sizeof(migrations) / sizeof(migrations[0]) == run_database_schema_version);
 
+// The base model's parameters, which schema 1 gave columns of their own (the migration above
+// spells them because it is frozen; what is inserted comes from the parameter table).
+std::vector<std::string> base_parameter_columns() {
+  std::vector<std::string> names;
+  for (const ParameterDeclaration& d : ModelParameters().declarations()) names.push_back(d.name);
+  return names;
+}
+
 constexpr const char* now_sql = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 int read_user_version(SqliteConnection& db) {
@@ -231,16 +239,25 @@ std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& 
       {"record_every_mm", o.record_every_mm},
       {"specimen_mass_g", e.mass_g},
       {"preparation", preparation_json(o.preparation)}};
-  Statement s = db_.prepare(std::string(
-      "INSERT INTO runs (simulation_key, experiment_id, experiment_files_sha256, weakening, fragments, parameters_json, "
-      "E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, packing_seed, strength_seed, options_json, physics_version, code_version, "
-      "host, pid, threads, status, started_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, "
-      "?17, ?18, ?19, ?20, ?21, 'running', ") + now_sql + ")");
+  // The table's columns of the base model's parameters (schema 1), named from the parameter table;
+  // every parameter, a variant's included, is in parameters_json.
+  const std::vector<std::string> columns = base_parameter_columns();
+  std::string names, slots;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    names += columns[k] + ", ";
+    slots += "?" + std::to_string(7 + k) + ", ";
+  }
+  const int next = 7 + static_cast<int>(columns.size());
+  std::string sql = "INSERT INTO runs (simulation_key, experiment_id, experiment_files_sha256, weakening, fragments, parameters_json, " + names +
+                    "packing_seed, strength_seed, options_json, physics_version, code_version, host, pid, threads, status, started_at) "
+                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, " + slots;
+  for (int k = 0; k < 8; ++k) sql += "?" + std::to_string(next + k) + ", ";
+  Statement s = db_.prepare(sql + "'running', " + now_sql + ")");
   s.bind(1, key).bind(2, e.id).bind(3, sha256_of_files(files)).bind(4, p.weakening).bind(5, p.fragments).bind(6, p.to_json().dump());
-  s.bind(7, p.E_GPa).bind(8, p.sigma_w_MPa).bind(9, p.cw).bind(10, p.m).bind(11, p.mu).bind(12, p.mu_wall).bind(13, p.nu);
-  s.bind(14, static_cast<std::int64_t>(o.packing_seed)).bind(15, static_cast<std::int64_t>(o.strength_seed));
-  s.bind(16, options.dump()).bind(17, std::string(physics_version)).bind(18, std::string(build_version()));
-  s.bind(19, this_host()).bind(20, static_cast<std::int64_t>(getpid())).bind(21, static_cast<std::int64_t>(threads));
+  for (std::size_t k = 0; k < columns.size(); ++k) s.bind(7 + static_cast<int>(k), p.value(columns[k]));
+  s.bind(next, static_cast<std::int64_t>(o.packing_seed)).bind(next + 1, static_cast<std::int64_t>(o.strength_seed));
+  s.bind(next + 2, options.dump()).bind(next + 3, std::string(physics_version)).bind(next + 4, std::string(build_version()));
+  s.bind(next + 5, this_host()).bind(next + 6, static_cast<std::int64_t>(getpid())).bind(next + 7, static_cast<std::int64_t>(threads));
   s.run();
   return db_.last_insert_id();
 }

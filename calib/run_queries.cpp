@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <memory>
@@ -12,6 +13,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "calib/measured_band.hpp"
+#include "core/model_registry.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
@@ -19,10 +21,19 @@ namespace ugm {
 
 namespace {
 
-const char* const parameter_columns[] = {"E_GPa", "sigma_w_MPa", "cw", "m", "mu", "mu_wall", "nu"};
+// A parameter of the registry's table, by its exact name (the only text that reaches the SQL, and
+// only from the table); nullptr otherwise.
+const ParameterDeclaration* recorded_parameter(const std::string& name) {
+  const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
+  return d && d->name == name ? d : nullptr;
+}
 
-bool is_parameter_column(const std::string& name) {
-  return std::any_of(std::begin(parameter_columns), std::end(parameter_columns), [&](const char* c) { return name == c; });
+// Its recorded value: a run's parameters_json holds the base model's parameters always and a
+// variant's own parameters where they differ from their defaults.
+std::string recorded_value_sql(const ParameterDeclaration& d) {
+  char fallback[40];
+  std::snprintf(fallback, sizeof fallback, "%.17g", d.default_value);
+  return "COALESCE(json_extract(parameters_json, '$." + d.name + "'), " + fallback + ")";
 }
 
 double parse_double(const std::string& text, const std::string& whole) {
@@ -45,8 +56,9 @@ ParameterRange parse_parameter_range(const std::string& text) {
   if (eq == std::string::npos) throw std::invalid_argument("--param '" + text + "': expected NAME=VALUE or NAME=MIN:MAX");
   ParameterRange r;
   r.name = text.substr(0, eq);
-  if (!is_parameter_column(r.name))
-    throw std::invalid_argument("--param '" + text + "': unknown parameter '" + r.name + "'; expected one of E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu");
+  if (!recorded_parameter(r.name))
+    throw std::invalid_argument("--param '" + text + "': unknown parameter '" + r.name + "'; expected one of " +
+                                builtin_model_registry().parameter_names_text());
   const std::string value = text.substr(eq + 1);
   const auto colon = value.find(':');
   if (colon == std::string::npos) {
@@ -113,11 +125,12 @@ std::vector<RunRow> list_runs(RunDatabase& db, const RunFilter& f) {
   if (f.since) add("started_at >= ?", *f.since);
   if (f.until) add("started_at < ?", *f.until);
   for (const ParameterRange& r : f.parameters) {
-    if (!is_parameter_column(r.name)) throw std::invalid_argument("unknown parameter " + r.name);
+    const ParameterDeclaration* d = recorded_parameter(r.name);
+    if (!d) throw std::invalid_argument("unknown parameter " + r.name);
     // A relative tolerance so that 0.3 given on the command line matches the 0.3 recorded.
     const double slack = 1e-12 * std::max(std::abs(r.min), std::abs(r.max));
-    add(r.name + " >= ?", r.min - slack);
-    add(r.name + " <= ?", r.max + slack);
+    add(recorded_value_sql(*d) + " >= ?", r.min - slack);
+    add(recorded_value_sql(*d) + " <= ?", r.max + slack);
   }
   sql += " ORDER BY id DESC LIMIT ?" + std::to_string(n + 1);
   Statement s = db.connection().prepare(sql);

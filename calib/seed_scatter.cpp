@@ -138,7 +138,7 @@ std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds) {
 ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                                 const ScatterSpec& spec, const std::function<void(const std::string&)>& progress) {
   spec.validate();
-  const std::vector<double> ms = spec.m_values.empty() ? std::vector<double>{parameters.m} : spec.m_values;
+  const std::vector<double> ms = spec.m_values.empty() ? std::vector<double>{parameters.value("m")} : spec.m_values;
   const std::vector<SeedPair> pairs = scatter_seed_pairs(spec.vary, spec.seeds);
 
   // Reference compressions: a quarter, half and three quarters of the measured mean compression at
@@ -151,7 +151,7 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
   std::vector<double> reference_mm;
   for (double m : ms) {
     ModelParameters p = parameters;
-    p.m = m;
+    p.set("m", m);
     if (progress) progress(experiment.id + ": m " + number_text(m) + ", " + std::to_string(spec.seeds) + " seeds (" + spec.vary + ")");
     const SeedRuns runs = simulate_seed_pairs(database, experiment, p, pairs, spec.run, spec.parallel_seeds, progress);
     out.simulated += runs.simulated, out.reused += runs.reused;

@@ -1,5 +1,7 @@
 #include "calib/synthetic_lab.hpp"
 
+#include "core/model_registry.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -101,15 +103,19 @@ nlohmann::ordered_json read_ordered(const std::filesystem::path& file) {
 
 std::string describe(const SynthSpec& spec) {
   const ModelParameters& p = spec.parameters;
+  std::string model = (p.failure == builtin_model_registry().base_variant(ModelRole::failure) ? "" : "failure " + p.failure + ", ") +
+                      "weakening " + p.weakening + ", fragments " + p.fragments;
+  for (const ParameterDeclaration& d : p.declarations()) {
+    char value[64];
+    std::snprintf(value, sizeof value, "%g", p.value(d.name));
+    model += ", " + d.symbol + " " + value + (d.unit.empty() ? "" : " " + d.unit);
+  }
   char text[512];
   std::snprintf(text, sizeof text,
-                "made by `ugmcalib synth` (the DEM simulator as a stand-in laboratory), not measured: weakening %s, "
-                "fragments %s, E %g GPa, sigma_w %g MPa, Cw %g, m %g, mu %g, mu_wall %g, nu %g; %zu repetitions, each "
-                "its own packing and strength seed; piston curve with machine compliance and load-cell noise %g kN; "
+                "; %zu repetitions, each its own packing and strength seed; piston curve with machine compliance and load-cell noise %g kN; "
                 "every input in provenance.generator (ugmcalib synth --regenerate FOLDER rebuilds it)",
-                p.weakening.c_str(), p.fragments.c_str(), p.E_GPa, p.sigma_w_MPa, p.cw, p.m, p.mu, p.mu_wall, p.nu,
                 spec.packing_seeds.size(), spec.lab.load_cell_noise_kN);
-  return text;
+  return "made by `ugmcalib synth` (the DEM simulator as a stand-in laboratory), not measured: " + model + text;
 }
 
 void replace_folder(const std::filesystem::path& staged, const std::filesystem::path& out) {

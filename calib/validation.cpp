@@ -174,13 +174,14 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
     for (std::size_t i = 0; i < uncertainty.names.size(); ++i) {
       ModelParameters shifted = parameters;
       const double step = uncertainty.stderrs[i];
-      parameter_value(shifted, uncertainty.names[i]) += step;
+      const std::string& name = uncertainty.names[i];
+      shifted.set(name, parameters.value(name) + step);
       try {
         shifted.validate();
       } catch (const std::invalid_argument&) {
-        parameter_value(shifted, uncertainty.names[i]) -= 2 * step;  // e.g. Cw + se beyond 1: step down instead
+        shifted.set(name, shifted.value(name) - 2 * step);  // e.g. Cw + se beyond 1: step down instead
       }
-      const double h = parameter_value(shifted, uncertainty.names[i]) - parameter_value(parameters, uncertainty.names[i]);
+      const double h = shifted.value(name) - parameters.value(name);
       if (progress) progress(experiment.id + ": " + uncertainty.names[i] + " " + number_text(h) + " (propagating its uncertainty)");
       SeedRuns moved = simulate_seed_pairs(database, experiment, shifted, pairs, spec.run, spec.parallel_seeds, progress);
       out.simulated += moved.simulated, out.reused += moved.reused;

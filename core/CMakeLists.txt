@@ -5,11 +5,12 @@ add_library(ugm_core
   tangential_law.cpp
   stiffness_bound.cpp
   weibull_failure.cpp
-  parameter_set.cpp
+  parameter_declaration.cpp
   sieve_analysis.cpp
   fragment_model.cpp
   weakening.cpp
   model_registry.cpp
+  model_parameters.cpp
   volume_gradation.cpp
   number_distribution.cpp
   seeded_random.cpp

@@ -1,8 +1,10 @@
 #include "core/model_registry.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+#include "core/number_text.hpp"
 #include "core/units.hpp"
 #include "core/weibull_failure.hpp"
 
@@ -36,20 +38,81 @@ std::vector<VariantInfo> infos(const Entries& entries) {
   return out;
 }
 
+bool same_declaration(const ParameterDeclaration& a, const ParameterDeclaration& b) {
+  return a.name == b.name && a.unit == b.unit && a.default_value == b.default_value && a.physical.lower == b.physical.lower &&
+         a.physical.upper == b.physical.upper && a.search_lower == b.search_lower && a.search_upper == b.search_upper;
+}
+
+constexpr double unbounded = HUGE_VAL;
+
 }  // namespace
+
+const char* role_name(ModelRole role) {
+  switch (role) {
+    case ModelRole::failure: return "failure";
+    case ModelRole::weakening: return "weakening";
+    case ModelRole::fragments: return "fragments";
+  }
+  return "?";
+}
+
+ParameterSet resolve_parameters(const VariantInfo& variant, const ParameterSet& given) {
+  for (const auto& [key, value] : given) {
+    const bool declared = std::any_of(variant.parameters.begin(), variant.parameters.end(),
+                                      [&](const ParameterDeclaration& d) { return d.name == key; });
+    if (!declared) {
+      std::string expected;
+      for (const auto& d : variant.parameters) expected += (expected.empty() ? "" : ", ") + d.name;
+      throw std::invalid_argument("model variant '" + variant.name + "': unknown parameter '" + key + "' (value " + number_text(value) +
+                                  "); expected " + (expected.empty() ? std::string("no parameters") : expected));
+    }
+  }
+  ParameterSet resolved;
+  for (const auto& d : variant.parameters) {
+    const auto found = given.find(d.name);
+    const double value = found == given.end() ? d.default_value : found->second;
+    d.check(value);
+    resolved[d.name] = value;
+  }
+  return resolved;
+}
+
+void ModelRegistry::declare(const std::vector<ParameterDeclaration>& parameters) {
+  for (const auto& p : parameters) {
+    const auto known = std::find_if(declared_.begin(), declared_.end(), [&](const ParameterDeclaration& d) { return d.name == p.name; });
+    if (known == declared_.end()) {
+      if (!p.physical.contains(p.default_value) || !(p.search_lower < p.search_upper) || !p.physical.contains(p.search_lower) ||
+          !p.physical.contains(p.search_upper))
+        throw std::logic_error("ModelRegistry: parameter " + p.name + ": default or search bounds outside " + p.expected());
+      declared_.push_back(p);
+    } else if (!same_declaration(*known, p)) {
+      throw std::logic_error("ModelRegistry: parameter " + p.name + " declared twice, differently");
+    }
+  }
+}
+
+void ModelRegistry::set_material_parameters(std::vector<ParameterDeclaration> parameters) {
+  declare(parameters);
+  material_ = std::move(parameters);
+}
+
+void ModelRegistry::set_key_order(std::vector<std::string> base_parameter_names) { key_order_ = std::move(base_parameter_names); }
 
 void ModelRegistry::add_weakening(VariantInfo info, WeakeningFactory factory) {
   require_new_name(weakenings_, "weakening", info.name);
+  declare(info.parameters);
   weakenings_.push_back({std::move(info), std::move(factory)});
 }
 
 void ModelRegistry::add_fragment_model(VariantInfo info, FragmentFactory factory) {
   require_new_name(fragment_models_, "fragment", info.name);
+  declare(info.parameters);
   fragment_models_.push_back({std::move(info), std::move(factory)});
 }
 
 void ModelRegistry::add_failure_law(VariantInfo info, FailureFactory factory) {
   require_new_name(failure_laws_, "failure", info.name);
+  declare(info.parameters);
   failure_laws_.push_back({std::move(info), std::move(factory)});
 }
 
@@ -57,49 +120,165 @@ std::vector<VariantInfo> ModelRegistry::weakenings() const { return infos(weaken
 std::vector<VariantInfo> ModelRegistry::fragment_models() const { return infos(fragment_models_); }
 std::vector<VariantInfo> ModelRegistry::failure_laws() const { return infos(failure_laws_); }
 
-std::unique_ptr<Weakening> ModelRegistry::make_weakening(const std::string& name,
-                                                         const ParameterSet& parameters) const {
-  return find_entry(weakenings_, "weakening", name).factory(parameters);
+std::vector<VariantInfo> ModelRegistry::variants(ModelRole role) const {
+  switch (role) {
+    case ModelRole::failure: return failure_laws();
+    case ModelRole::weakening: return weakenings();
+    case ModelRole::fragments: return fragment_models();
+  }
+  return {};
 }
 
-std::unique_ptr<FragmentModel> ModelRegistry::make_fragment_model(const std::string& name,
-                                                                  const ParameterSet& parameters) const {
-  return find_entry(fragment_models_, "fragment", name).factory(parameters);
+const VariantInfo& ModelRegistry::variant(ModelRole role, const std::string& name) const {
+  switch (role) {
+    case ModelRole::failure: return find_entry(failure_laws_, "failure", name).info;
+    case ModelRole::weakening: return find_entry(weakenings_, "weakening", name).info;
+    case ModelRole::fragments: return find_entry(fragment_models_, "fragment", name).info;
+  }
+  throw std::logic_error("ModelRegistry: unknown role");
+}
+
+const std::string& ModelRegistry::base_variant(ModelRole role) const {
+  auto first = [&](const auto& entries) -> const std::string& {
+    if (entries.empty()) throw std::logic_error(std::string("ModelRegistry: no ") + role_name(role) + " model registered");
+    return entries.front().info.name;
+  };
+  switch (role) {
+    case ModelRole::failure: return first(failure_laws_);
+    case ModelRole::weakening: return first(weakenings_);
+    case ModelRole::fragments: return first(fragment_models_);
+  }
+  throw std::logic_error("ModelRegistry: unknown role");
+}
+
+namespace {
+// Key order: the base model's in the order given, then the rest as first declared.
+void sort_in_key_order(std::vector<ParameterDeclaration>& parameters, const std::vector<std::string>& key_order,
+                       const std::vector<ParameterDeclaration>& declared) {
+  auto rank = [&](const ParameterDeclaration& p) {
+    const auto k = std::find(key_order.begin(), key_order.end(), p.name);
+    if (k != key_order.end()) return static_cast<std::size_t>(k - key_order.begin());
+    const auto d = std::find_if(declared.begin(), declared.end(), [&](const ParameterDeclaration& q) { return q.name == p.name; });
+    return key_order.size() + static_cast<std::size_t>(d - declared.begin());
+  };
+  std::stable_sort(parameters.begin(), parameters.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+}
+
+void add_once(std::vector<ParameterDeclaration>& to, const std::vector<ParameterDeclaration>& from) {
+  for (const auto& p : from)
+    if (std::none_of(to.begin(), to.end(), [&](const ParameterDeclaration& q) { return q.name == p.name; })) to.push_back(p);
+}
+}  // namespace
+
+std::vector<ParameterDeclaration> ModelRegistry::parameters_of(const std::string& failure, const std::string& weakening,
+                                                               const std::string& fragments) const {
+  std::vector<ParameterDeclaration> out = material_;
+  add_once(out, variant(ModelRole::failure, failure).parameters);
+  add_once(out, variant(ModelRole::weakening, weakening).parameters);
+  add_once(out, variant(ModelRole::fragments, fragments).parameters);
+  sort_in_key_order(out, key_order_, declared_);
+  return out;
+}
+
+std::vector<ParameterDeclaration> ModelRegistry::all_parameters() const {
+  std::vector<ParameterDeclaration> out = declared_;
+  sort_in_key_order(out, key_order_, declared_);
+  return out;
+}
+
+const ParameterDeclaration* ModelRegistry::find_parameter(const std::string& name_or_alias) const {
+  for (const auto& p : declared_)
+    if (p.name == name_or_alias) return &p;
+  for (const auto& p : declared_)
+    if (p.answers_to(name_or_alias)) return &p;
+  return nullptr;
+}
+
+bool ModelRegistry::is_base_parameter(const std::string& name) const {
+  auto declares = [&](const VariantInfo& v) {
+    return std::any_of(v.parameters.begin(), v.parameters.end(), [&](const ParameterDeclaration& p) { return p.name == name; });
+  };
+  if (std::any_of(material_.begin(), material_.end(), [&](const ParameterDeclaration& p) { return p.name == name; })) return true;
+  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+    if (declares(variant(role, base_variant(role)))) return true;
+  return false;
+}
+
+std::string ModelRegistry::declared_by(const std::string& name) const {
+  std::string owners;
+  auto add = [&](const std::string& owner) { owners += (owners.empty() ? "" : ", ") + owner; };
+  for (const auto& p : material_)
+    if (p.name == name) add("the contact law");
+  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+    for (const VariantInfo& v : variants(role))
+      for (const auto& p : v.parameters)
+        if (p.name == name) add(std::string(role_name(role)) + " " + v.name);
+  return owners;
+}
+
+std::string ModelRegistry::parameter_names_text() const {
+  std::string names;
+  for (const auto& p : all_parameters()) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+std::unique_ptr<Weakening> ModelRegistry::make_weakening(const std::string& name, const ParameterSet& parameters) const {
+  const auto& entry = find_entry(weakenings_, "weakening", name);
+  return entry.factory(resolve_parameters(entry.info, parameters));
+}
+
+std::unique_ptr<FragmentModel> ModelRegistry::make_fragment_model(const std::string& name, const ParameterSet& parameters) const {
+  const auto& entry = find_entry(fragment_models_, "fragment", name);
+  return entry.factory(resolve_parameters(entry.info, parameters));
 }
 
 std::unique_ptr<FailureLaw> ModelRegistry::make_failure_law(const std::string& name, const ParameterSet& parameters) const {
-  return find_entry(failure_laws_, "failure", name).factory(parameters);
+  const auto& entry = find_entry(failure_laws_, "failure", name);
+  return entry.factory(resolve_parameters(entry.info, parameters));
 }
 
-ModelRegistry builtin_model_registry() {
-  // Table 3 of the paper
-  constexpr double paper_cw = 0.3, paper_sigma_w_MPa = 300.0, paper_m = 3.87;
+namespace {
+
+ModelRegistry make_builtin_registry() {
+  // Defaults: Table 3 of the paper. Search bounds: a fit's default box, wide enough for any
+  // aggregate the paper's method is meant for.
+  const PhysicalRange positive{0.0, unbounded, false, false}, non_negative{0.0, unbounded, true, false};
+  const ParameterDeclaration E{"E_GPa", "E", {"E"}, "GPa", 45.0, positive, 5.0, 150.0, "particle Young's modulus", true};
+  const ParameterDeclaration mu{"mu", "mu", {}, "", 0.7, non_negative, 0.0, 1.2, "particle-particle friction coefficient"};
+  const ParameterDeclaration mu_wall{"mu_wall", "mu_wall", {}, "", 0.7, non_negative, 0.0, 1.2, "particle-wall friction coefficient"};
+  const ParameterDeclaration nu{"nu", "nu", {}, "", 0.15, {0.0, 0.5, true, false}, 0.0, 0.45, "particle Poisson ratio"};
+  const ParameterDeclaration sigma_w{"sigma_w_MPa", "sigma_w", {"sigma_w", "sigmaw"}, "MPa", 300.0, positive, 50.0, 1000.0,
+                                     "Weibull stress: the characteristic strength of a particle of the reference size", true};
+  const ParameterDeclaration m{"m", "m", {}, "", 3.87, positive, 1.0, 10.0, "Weibull modulus: the spread of particle strengths"};
+  const ParameterDeclaration cw{"cw", "Cw", {"Cw"}, "", 0.3, {0.0, 1.0, false, true}, 0.02, 1.0,
+                                "stiffness after fracture as a share of the initial: E <- cw E_initial", true};
+
   ModelRegistry registry;
+  registry.set_material_parameters({E, mu, mu_wall, nu});
+  // The order the simulation key has always written the base model's parameters in: changing it
+  // would orphan every recorded run.
+  registry.set_key_order({E.name, sigma_w.name, cw.name, m.name, mu.name, mu_wall.name, nu.name});
   registry.add_failure_law(
       {WeibullFailure::registry_name,
        "a particle fails at a contact when F >= sigma_F R0^2, sigma_F its Weibull strength at R0 (MODEL.md §5, eqs. 15-16)",
-       {{"sigma_w_MPa", paper_sigma_w_MPa}, {"m", paper_m}}},
-      [](const ParameterSet& given) -> std::unique_ptr<FailureLaw> {
-        const ParameterReader read(WeibullFailure::registry_name, given, {"sigma_w_MPa", "m"});
-        return std::make_unique<WeibullFailure>(
-            WeibullParameters{units::MPa_to_Pa(read.get("sigma_w_MPa", paper_sigma_w_MPa)), read.get("m", paper_m)});
+       {sigma_w, m}},
+      [](const ParameterSet& p) -> std::unique_ptr<FailureLaw> {
+        return std::make_unique<WeibullFailure>(WeibullParameters{units::MPa_to_Pa(p.at("sigma_w_MPa")), p.at("m")});
       });
-  registry.add_weakening(
-      {StiffnessReduction::registry_name,
-       "E <- cw * E_initial at the first fracture; at most one fracture per particle (MODEL.md §6)",
-       {{"cw", paper_cw}}},
-      [](const ParameterSet& given) -> std::unique_ptr<Weakening> {
-        const ParameterReader read(StiffnessReduction::registry_name, given, {"cw"});
-        return std::make_unique<StiffnessReduction>(read.get("cw", paper_cw));
-      });
+  registry.add_weakening({StiffnessReduction::registry_name,
+                          "E <- cw * E_initial at the first fracture; at most one fracture per particle (MODEL.md §6)",
+                          {cw}},
+                         [](const ParameterSet& p) -> std::unique_ptr<Weakening> { return std::make_unique<StiffnessReduction>(p.at("cw")); });
   registry.add_fragment_model(
-      {NextSmallerSieveFragments::registry_name,
-       "the whole volume of a fractured particle moves to the next smaller sieve (MODEL.md §9)",
-       {}},
-      [](const ParameterSet& given) -> std::unique_ptr<FragmentModel> {
-        const ParameterReader read(NextSmallerSieveFragments::registry_name, given, {});
-        return std::make_unique<NextSmallerSieveFragments>();
-      });
+      {NextSmallerSieveFragments::registry_name, "the whole volume of a fractured particle moves to the next smaller sieve (MODEL.md §9)", {}},
+      [](const ParameterSet&) -> std::unique_ptr<FragmentModel> { return std::make_unique<NextSmallerSieveFragments>(); });
+  return registry;
+}
+
+}  // namespace
+
+const ModelRegistry& builtin_model_registry() {
+  static const ModelRegistry registry = make_builtin_registry();
   return registry;
 }
 

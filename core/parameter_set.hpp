@@ -1,26 +1,13 @@
 #pragma once
 // Named numeric parameters of a model variant, as the registry, the run database and the command
-// line exchange them. Keys carry their unit where they have one (`cw`, `size_exponent`, ...).
+// line exchange them. Keys carry their unit where they have one (`cw`, `sigma_w_MPa`, ...); what
+// each key is, is declared in the registry's parameter table (core/parameter_declaration.hpp).
 
-#include <initializer_list>
 #include <map>
 #include <string>
 
 namespace ugm {
 
 using ParameterSet = std::map<std::string, double>;
-
-// Reads the parameters a variant accepts and refuses any other key, naming the variant, the key
-// and what was expected: a typo in a parameter name must not silently fall back to a default.
-class ParameterReader {
- public:
-  ParameterReader(std::string variant_name, const ParameterSet& given,
-                  std::initializer_list<std::string> accepted);
-  double get(const std::string& key, double default_value) const;
-
- private:
-  std::string variant_name_;
-  const ParameterSet& given_;
-};
 
 }  // namespace ugm

@@ -21,27 +21,10 @@
 namespace ugm {
 
 namespace {
-void require(bool ok, const std::string& name, double value, const std::string& expected) {
-  if (!ok) throw std::invalid_argument("parameter " + name + " = " + number_text(value) + ": expected " + expected);
-}
-
 void require_option(bool ok, const std::string& option, double value, const std::string& expected) {
   if (!ok) throw std::invalid_argument(option + " " + number_text(value) + ": expected " + expected);
 }
 }  // namespace
-
-void ModelParameters::validate() const {
-  require(E_GPa > 0.0 && std::isfinite(E_GPa), "E_GPa", E_GPa, "E > 0");
-  require(sigma_w_MPa > 0.0 && std::isfinite(sigma_w_MPa), "sigma_w_MPa", sigma_w_MPa, "sigma_w > 0");
-  require(cw > 0.0 && cw <= 1.0, "cw", cw, "0 < cw <= 1");
-  require(m > 0.0 && std::isfinite(m), "m", m, "m > 0");
-  require(mu >= 0.0 && std::isfinite(mu), "mu", mu, "mu >= 0");
-  require(mu_wall >= 0.0 && std::isfinite(mu_wall), "mu_wall", mu_wall, "mu_wall >= 0");
-  require(nu >= 0.0 && nu < 0.5, "nu", nu, "0 <= nu < 0.5");
-  const ModelRegistry registry = builtin_model_registry();
-  registry.make_weakening(weakening, {{"cw", cw}});
-  registry.make_fragment_model(fragments, {});
-}
 
 void RunOptions::validate() const {
   if (speed_mm_per_s)
@@ -54,44 +37,6 @@ void RunOptions::validate() const {
   preparation.validate();
 }
 
-nlohmann::ordered_json ModelParameters::to_json() const {
-  nlohmann::ordered_json j = {{"E_GPa", E_GPa},         {"sigma_w_MPa", sigma_w_MPa}, {"cw", cw},
-                              {"m", m},                 {"mu", mu},                   {"mu_wall", mu_wall},
-                              {"nu", nu},               {"weakening", weakening},     {"fragments", fragments}};
-  if (!breakage) j["breakage"] = false;
-  return j;
-}
-
-ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object of model parameters");
-  ModelParameters p;
-  const std::pair<const char*, double*> numbers[] = {{"E_GPa", &p.E_GPa}, {"sigma_w_MPa", &p.sigma_w_MPa}, {"cw", &p.cw},
-                                                     {"m", &p.m},         {"mu", &p.mu},                   {"mu_wall", &p.mu_wall},
-                                                     {"nu", &p.nu}};
-  const std::pair<const char*, std::string*> names[] = {{"weakening", &p.weakening}, {"fragments", &p.fragments}};
-  for (const auto& [key, value] : j.items()) {
-    bool known = false;
-    for (const auto& [name, target] : numbers)
-      if (key == name) {
-        if (!value.is_number()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a number");
-        *target = value.get<double>(), known = true;
-      }
-    for (const auto& [name, target] : names)
-      if (key == name) {
-        if (!value.is_string()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a string");
-        *target = value.get<std::string>(), known = true;
-      }
-    if (key == "breakage") {
-      if (!value.is_boolean()) throw std::invalid_argument(where + ".breakage: value " + value.dump() + " is not true or false");
-      p.breakage = value.get<bool>(), known = true;
-    }
-    if (!known)
-      throw std::invalid_argument(where + ": unknown model parameter '" + key +
-                                  "'; expected E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, weakening, fragments, breakage");
-  }
-  return p;
-}
-
 std::string simulation_key(const Experiment& e, const ModelParameters& parameters, const RunOptions& options) {
   nlohmann::ordered_json j = {
       {"physics_version", physics_version},
@@ -99,7 +44,7 @@ std::string simulation_key(const Experiment& e, const ModelParameters& parameter
       {"preload_kN", e.preload_kN},
       {"pmax_kN", e.pmax_kN},
       {"sieves_mm", e.sieves_mm},
-      {"parameters", parameters.to_json()},
+      {"parameters", parameters.canonical().to_json()},
       {"strength_seed", options.strength_seed},
       {"speed_mm_per_s", options.speed_mm_per_s ? nlohmann::ordered_json(*options.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", options.time_step_safety},
@@ -123,9 +68,9 @@ SpecimenSpec specimen_for(const Experiment& e, const ModelParameters& parameters
   spec.mould_radius_m = units::mm_to_m(e.mould_inner_diameter_mm) / 2.0;
   spec.target_porosity = e.target_porosity();
   spec.packing_seed = packing_seed;
-  spec.friction = parameters.mu;
-  spec.wall_friction = parameters.mu_wall;
-  spec.poisson_ratio = parameters.nu;
+  spec.friction = parameters.value("mu");
+  spec.wall_friction = parameters.value("mu_wall");
+  spec.poisson_ratio = parameters.value("nu");
   return spec;
 }
 
@@ -149,7 +94,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   result.packing_from_cache = cached.from_cache;
   result.packing_wall_s = packing.wall_s;
 
-  const double modulus = units::GPa_to_Pa(parameters.E_GPa);
+  const double modulus = units::GPa_to_Pa(parameters.value("E_GPa"));
   Particles particles;
   for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
     const double r = packing.radius_m[i];
@@ -158,17 +103,17 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   }
   const double solid_within_region_m3 = measure_porosity(particles, spec.mould_radius_m, 0.9).solid_volume_m3;
   MaterialParameters material;
-  material.poisson_ratio = parameters.nu;
-  material.friction = parameters.mu;
-  material.wall_friction = parameters.mu_wall;
+  material.poisson_ratio = parameters.value("nu");
+  material.friction = parameters.value("mu");
+  material.wall_friction = parameters.value("mu_wall");
   Mould mould{spec.mould_radius_m, 1e9, 0.0, false};
   const double d_min = 2.0 * *std::min_element(packing.radius_m.begin(), packing.radius_m.end());
   DemSystem system(std::move(particles), material, mould, creeping_skin_m(d_min));
 
-  const ModelRegistry registry = builtin_model_registry();
-  const auto failure = registry.make_failure_law(WeibullFailure::registry_name, {{"sigma_w_MPa", parameters.sigma_w_MPa}, {"m", parameters.m}});
-  const auto weakening = registry.make_weakening(parameters.weakening, {{"cw", parameters.cw}});
-  const auto fragments = registry.make_fragment_model(parameters.fragments, {});
+  const ModelRegistry& registry = builtin_model_registry();
+  const auto failure = registry.make_failure_law(parameters.failure, parameters.values_of_variant("failure", parameters.failure));
+  const auto weakening = registry.make_weakening(parameters.weakening, parameters.values_of_variant("weakening", parameters.weakening));
+  const auto fragments = registry.make_fragment_model(parameters.fragments, parameters.values_of_variant("fragments", parameters.fragments));
   SeededRandom strength(options.strength_seed);
   std::vector<double> quantiles(result.n_particles);
   for (double& u : quantiles) u = strength.uniform_open();

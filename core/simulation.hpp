@@ -12,32 +12,11 @@
 
 #include "core/compression_test.hpp"
 #include "core/experiment.hpp"
+#include "core/model_parameters.hpp"
 #include "core/parameter_set.hpp"
 #include "core/specimen.hpp"
 
 namespace ugm {
-
-struct ModelParameters {
-  double E_GPa = 45.0;          // Table 3 of the paper
-  double sigma_w_MPa = 300.0;
-  double cw = 0.3;
-  double m = 3.87;
-  double mu = 0.7;
-  double mu_wall = 0.7;
-  double nu = 0.15;
-  std::string weakening = "stiffness-reduction";
-  std::string fragments = "next-smaller-sieve";
-  // false: no contact ever fails (the paper's stage 1 fits E with breakage switched off). Written to
-  // JSON only when false, so the keys and files of ordinary runs are what they were before it existed.
-  bool breakage = true;
-
-  // Throws std::invalid_argument naming the parameter, its value and the range expected.
-  void validate() const;
-  nlohmann::ordered_json to_json() const;  // canonical: fixed key order, units in the names
-  // The inverse of to_json; keys absent keep their defaults, unknown keys and wrong types are
-  // refused with a message naming `where`, the key and the value. Not validated: call validate().
-  static ModelParameters from_json(const nlohmann::json& j, const std::string& where);
-};
 
 struct RunOptions {
   std::uint64_t packing_seed = 1;

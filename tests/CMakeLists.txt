@@ -1,25 +1,8 @@
 include(Catch)
 
-add_executable(ugm_unit_tests
-  test_main.cpp
-  test_normal_law.cpp
-  test_tangential_law.cpp
-  test_stiffness_bound.cpp
-  test_weibull_failure.cpp
-  test_contact_failure.cpp
-  test_gradation.cpp
-  test_breakage.cpp
-  test_model_registry.cpp
-  test_dem_physics.cpp
-  test_simulation.cpp
-  test_specimen_preparation.cpp
-  test_time_step_seeds.cpp
-  test_cell_grid.cpp
-  test_experiment_data.cpp
-  test_synthetic_lab.cpp
-  test_run_database.cpp
-  test_calibration.cpp
-  test_paper_findings.cpp)
+# Every test_*.cpp here: a model variant's test is one new file, no list to edit.
+file(GLOB unit_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(ugm_unit_tests ${unit_test_sources})
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
@@ -51,7 +34,7 @@ add_test(NAME cli.laws_figure
 # simulate refuses bad input before any work, naming what is wrong.
 set(mini ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_equal)
 add_test(NAME cli.simulate_rejects_nonpositive_E COMMAND ${expect} 1 "E_GPa = 0.*E > 0" ${cli} simulate --experiment ${mini} --E-GPa 0)
-add_test(NAME cli.simulate_rejects_cw_above_one COMMAND ${expect} 1 "cw = 1.5.*0 < cw <= 1" ${cli} simulate --experiment ${mini} --cw 1.5)
+add_test(NAME cli.simulate_rejects_cw_above_one COMMAND ${expect} 1 "cw = 1.5.*0 < Cw <= 1" ${cli} simulate --experiment ${mini} --cw 1.5)
 add_test(NAME cli.simulate_rejects_nonpositive_m COMMAND ${expect} 1 "m = -1.*m > 0" ${cli} simulate --experiment ${mini} --m -1)
 add_test(NAME cli.simulate_rejects_negative_friction COMMAND ${expect} 1 "mu = -0.1.*mu >= 0" ${cli} simulate --experiment ${mini} --mu -0.1)
 # Run options are checked before the run database is touched (EXPECT_NO_FILE: no database file).
@@ -155,7 +138,7 @@ add_test(NAME cli.experiments_show_plot
   COMMAND ${expect} 0 "plot: .*handmade_band.png"
           ${cli} experiments show ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab --plot ${CMAKE_CURRENT_BINARY_DIR}/handmade_band.png)
 add_test(NAME cli.synth_rejects_bad_parameter
-  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw ${expect} 1 "cw = 0.*0 < cw <= 1"
+  COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw ${expect} 1 "cw = 0.*0 < Cw <= 1"
           ${cli} synth --experiment ${mini} --cw 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw --quiet)
 
 # The run database across processes: concurrent writers, a killed simulation, reuse timing.

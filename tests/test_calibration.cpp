@@ -23,9 +23,9 @@ fs::path scratch(const std::string& name) { return ugm::test::scratch("fit_" + n
 // Four synthetic repetitions of mini_crush at E 30 GPa, sigma_w 220 MPa, Cw 0.5 (not the defaults).
 ugm::Experiment mini_crush_data(const fs::path& dir) {
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.E_GPa = 30.0;
-  truth.parameters.sigma_w_MPa = 220.0;
-  truth.parameters.cw = 0.5;
+  truth.parameters.set("E_GPa", 30.0);
+  truth.parameters.set("sigma_w_MPa", 220.0);
+  truth.parameters.set("cw", 0.5);
   truth.run.cache_dir = dir / "cache";
   // packing-v2's single pour, in the data and in the fit (below): with the laboratory-like
   // preparation of the 50 mm test mould (4 layers one sphere deep) the same fit leaves Cw not
@@ -78,7 +78,7 @@ TEST_CASE("a parameter the data cannot see is reported as not identifiable", "[f
   const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
   ugm::FitSpec spec;
   spec.fit = {"E_GPa", "sigma_w_MPa"};
-  spec.start.E_GPa = 35.0;
+  spec.start.set("E_GPa", 35.0);
   spec.seeds = 2;
   spec.max_evals = 20;
   spec.objective.use_bg = false;  // nothing breaks, so there is no Bg to speak of

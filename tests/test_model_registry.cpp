@@ -25,8 +25,8 @@ TEST_CASE("the built-in registry lists and builds the base variants", "[registry
 
 TEST_CASE("unknown variants and parameters are refused by name", "[registry]") {
   const ugm::ModelRegistry registry = ugm::builtin_model_registry();
-  CHECK_THROWS_WITH(registry.make_weakening("size-dependent", {}),
-                    Catch::Contains("size-dependent") && Catch::Contains("known: stiffness-reduction"));
+  CHECK_THROWS_WITH(registry.make_weakening("no-such-weakening", {}),
+                    Catch::Contains("no-such-weakening") && Catch::Contains("known: stiffness-reduction"));
   CHECK_THROWS_WITH(registry.make_weakening("stiffness-reduction", {{"Cw", 0.3}}),
                     Catch::Contains("'Cw'") && Catch::Contains("expected cw"));
   CHECK_THROWS_WITH(registry.make_weakening("stiffness-reduction", {{"cw", 1.5}}), Catch::Contains("1.5"));

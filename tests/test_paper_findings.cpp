@@ -68,7 +68,7 @@ TEST_CASE("the breakage history of a run ends at its Bg and its size classes are
   // Weaker than Table 3, so that the 100 spheres break several times over (a history to check)
   // whatever packing the preparation of the day makes.
   ugm::ModelParameters weaker;
-  weaker.sigma_w_MPa = 200.0;
+  weaker.set("sigma_w_MPa", 200.0);
   const ugm::RunResult run = ugm::simulate(mini, weaker, options);
   REQUIRE(run.n_fractured > 2);
 

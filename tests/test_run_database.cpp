@@ -107,7 +107,7 @@ TEST_CASE("filters reach SQL only as bound values", "[db]") {
   const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
   ugm::ModelParameters p;
   ugm::simulate_recorded(db, mini, p, mini_options(dir));
-  p.cw = 0.5;
+  p.set("cw", 0.5);
   ugm::simulate_recorded(db, mini, p, mini_options(dir));
 
   ugm::RunFilter hostile;

@@ -48,7 +48,7 @@ TEST_CASE("the same seeds give bit-identical runs, with 1 or 2 threads and from 
   options.packing_seed = 3;
   options.strength_seed = 4;
   ugm::ModelParameters parameters;
-  parameters.sigma_w_MPa = 150.0;  // weak enough that particles break in this small test
+  parameters.set("sigma_w_MPa", 150.0);  // weak enough that particles break in this small test
   options.threads = 2;
   const ugm::RunResult first = run_mini(parameters, options);
   CHECK_FALSE(first.packing_from_cache);
@@ -119,7 +119,7 @@ TEST_CASE("the mini specimen is prepared to its target porosity and loads to Pma
 TEST_CASE("halving the time step changes a breakage-free curve by less than 1 % up to its first slip",
           "[simulation][convergence]") {
   ugm::ModelParameters unbreakable;
-  unbreakable.sigma_w_MPa = 1e9;
+  unbreakable.set("sigma_w_MPa", 1e9);
   ugm::RunOptions options;
   options.cache_dir = fresh_cache("convergence");
   options.speed_mm_per_s = 20.0;  // the same loading path for both steps

@@ -100,12 +100,12 @@ TEST_CASE("a synthetic dataset loads back with the simulated Bg and curve", "[sy
 TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance", "[synth]") {
   const fs::path cache = scratch("cache_regenerate"), first = scratch("first"), second = scratch("second");
   ugm::SynthSpec spec = mini_spec(cache);
-  spec.parameters.sigma_w_MPa = 250.0;
+  spec.parameters.set("sigma_w_MPa", 250.0);
   spec.lab.noise_seed = 7;
   ugm::synthesise(ugm::load_experiment((fixtures / "mini_equal").string()), spec, first);
   const ugm::Experiment made = ugm::load_experiment(first.string());
   const ugm::SynthSpec recovered = ugm::synth_spec_from_provenance(made);
-  CHECK(recovered.parameters.sigma_w_MPa == 250.0);
+  CHECK(recovered.parameters.value("sigma_w_MPa") == 250.0);
   CHECK(recovered.lab.noise_seed == 7);
   CHECK(recovered.packing_seeds == spec.packing_seeds);
   // The provenance names the physics and the packing generator the data were made under.

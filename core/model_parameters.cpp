@@ -1,0 +1,130 @@
+#include "core/model_parameters.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/model_registry.hpp"
+#include "core/number_text.hpp"
+
+namespace ugm {
+
+namespace {
+
+const ParameterDeclaration& declaration_of(const std::string& name) {
+  const ModelRegistry& registry = builtin_model_registry();
+  const ParameterDeclaration* d = registry.find_parameter(name);
+  if (!d) throw std::invalid_argument("unknown parameter '" + name + "'; expected one of " + registry.parameter_names_text());
+  return *d;
+}
+
+ModelRole role_of(const std::string& role) {
+  for (ModelRole r : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+    if (role == role_name(r)) return r;
+  throw std::invalid_argument("unknown model role '" + role + "'; expected failure, weakening or fragments");
+}
+
+}  // namespace
+
+double ModelParameters::value(const std::string& name) const {
+  const ParameterDeclaration& d = declaration_of(name);
+  const auto found = set_.find(d.name);
+  return found == set_.end() ? d.default_value : found->second;
+}
+
+void ModelParameters::set(const std::string& name, double value) { set_[declaration_of(name).name] = value; }
+
+std::vector<ParameterDeclaration> ModelParameters::declarations() const {
+  return builtin_model_registry().parameters_of(failure, weakening, fragments);
+}
+
+ParameterSet ModelParameters::values() const {
+  ParameterSet out;
+  for (const auto& d : declarations()) out[d.name] = value(d.name);
+  return out;
+}
+
+ParameterSet ModelParameters::values_of_variant(const std::string& role, const std::string& variant) const {
+  ParameterSet out;
+  for (const auto& d : builtin_model_registry().variant(role_of(role), variant).parameters) out[d.name] = value(d.name);
+  return out;
+}
+
+void ModelParameters::validate() const {
+  const ModelRegistry& registry = builtin_model_registry();
+  const std::vector<ParameterDeclaration> chosen = declarations();  // unknown variants fail here
+  for (const auto& [name, value] : set_) {
+    if (std::none_of(chosen.begin(), chosen.end(), [&](const ParameterDeclaration& d) { return d.name == name; }))
+      throw std::invalid_argument("parameter " + name + " = " + number_text(value) + " belongs to " + registry.declared_by(name) +
+                                  "; the model chosen (failure " + failure + ", weakening " + weakening + ", fragments " + fragments +
+                                  ") does not read it");
+  }
+  for (const auto& d : chosen) d.check(value(d.name));
+}
+
+ModelParameters ModelParameters::canonical() const {
+  const ModelRegistry& registry = builtin_model_registry();
+  ModelParameters c = *this;
+  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments}) {
+    std::string& chosen = role == ModelRole::failure ? c.failure : role == ModelRole::weakening ? c.weakening : c.fragments;
+    const std::string& base = registry.base_variant(role);
+    if (chosen == base) continue;
+    const VariantInfo& variant = registry.variant(role, chosen);
+    const VariantInfo& base_info = registry.variant(role, base);
+    bool at_base = true;
+    std::vector<std::string> own;
+    for (const auto& d : variant.parameters) {
+      const bool shared = std::any_of(base_info.parameters.begin(), base_info.parameters.end(),
+                                      [&](const ParameterDeclaration& b) { return b.name == d.name; });
+      if (shared) continue;
+      own.push_back(d.name);
+      if (value(d.name) != d.default_value) at_base = false;
+    }
+    if (!at_base) continue;
+    chosen = base;
+    for (const auto& name : own) c.set_.erase(name);
+  }
+  return c;
+}
+
+nlohmann::ordered_json ModelParameters::to_json() const {
+  const ModelRegistry& registry = builtin_model_registry();
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& d : declarations()) {
+    const double v = value(d.name);
+    if (registry.is_base_parameter(d.name) || v != d.default_value) j[d.name] = v;
+  }
+  if (failure != registry.base_variant(ModelRole::failure)) j["failure"] = failure;
+  j["weakening"] = weakening;
+  j["fragments"] = fragments;
+  if (!breakage) j["breakage"] = false;
+  return j;
+}
+
+ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object of model parameters");
+  const ModelRegistry& registry = builtin_model_registry();
+  ModelParameters p;
+  const std::pair<const char*, std::string*> names[] = {{"failure", &p.failure}, {"weakening", &p.weakening}, {"fragments", &p.fragments}};
+  for (const auto& [key, value] : j.items()) {
+    bool known = false;
+    if (const ParameterDeclaration* d = registry.find_parameter(key); d && d->name == key) {
+      if (!value.is_number()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a number");
+      p.set_[key] = value.get<double>(), known = true;
+    }
+    for (const auto& [name, target] : names)
+      if (key == name) {
+        if (!value.is_string()) throw std::invalid_argument(where + "." + key + ": value " + value.dump() + " is not a string");
+        *target = value.get<std::string>(), known = true;
+      }
+    if (key == "breakage") {
+      if (!value.is_boolean()) throw std::invalid_argument(where + ".breakage: value " + value.dump() + " is not true or false");
+      p.breakage = value.get<bool>(), known = true;
+    }
+    if (!known)
+      throw std::invalid_argument(where + ": unknown model parameter '" + key + "'; expected " + registry.parameter_names_text() +
+                                  ", failure, weakening, fragments, breakage");
+  }
+  return p;
+}
+
+}  // namespace ugm

@@ -1,0 +1,58 @@
+#pragma once
+// The model a simulation runs: a variant per role and the values of their parameters, by the names
+// the registry's parameter table declares (core/model_registry.hpp). Values not set are the table's
+// defaults (the paper's Table 3, or a variant's own parameter at its base-model value).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/fragment_model.hpp"
+#include "core/parameter_declaration.hpp"
+#include "core/parameter_set.hpp"
+#include "core/weakening.hpp"
+#include "core/weibull_failure.hpp"
+
+namespace ugm {
+
+class ModelParameters {
+ public:
+  std::string failure = WeibullFailure::registry_name;
+  std::string weakening = StiffnessReduction::registry_name;
+  std::string fragments = NextSmallerSieveFragments::registry_name;
+  // false: no contact ever fails (the paper's stage 1 fits E with breakage switched off). Written to
+  // JSON only when false, so the keys and files of ordinary runs are what they were before it existed.
+  bool breakage = true;
+
+  // The value set, or the table's default. Throws std::invalid_argument naming the parameter and
+  // the known ones when nothing in the table declares it.
+  double value(const std::string& name) const;
+  // Accepts any parameter the table declares (or its alias); validate() checks that the chosen
+  // variants read it.
+  void set(const std::string& name, double value);
+  // The chosen variants' parameters (the contact law's included), in key order.
+  std::vector<ParameterDeclaration> declarations() const;
+  // Every one of those, resolved; and those one role's variant reads.
+  ParameterSet values() const;
+  ParameterSet values_of_variant(const std::string& role, const std::string& variant) const;
+
+  // Throws std::invalid_argument naming the parameter, its value and the range expected, an unknown
+  // variant, or a parameter set that the chosen variants do not read.
+  void validate() const;
+  // The same model with each variant whose own parameters are all at their defaults (it is then
+  // the base model) named as its role's base variant: equal models get equal simulation keys.
+  ModelParameters canonical() const;
+  // Canonical form: the base model's parameters in key order always (the keys of every recorded run
+  // depend on it), a variant's own parameters only where they differ from their defaults, then the
+  // variants (failure only when not the base one) and breakage only when false.
+  nlohmann::ordered_json to_json() const;
+  // The inverse of to_json; keys absent keep their defaults, unknown keys and wrong types are
+  // refused with a message naming `where`, the key and the value. Not validated: call validate().
+  static ModelParameters from_json(const nlohmann::json& j, const std::string& where);
+
+ private:
+  ParameterSet set_;  // only the values given; the rest are defaults
+};
+
+}  // namespace ugm
