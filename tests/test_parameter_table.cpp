@@ -90,6 +90,6 @@ TEST_CASE("the base model's parameters are the contact law's and each role's bas
     CHECK(registry.is_base_parameter(d.name));
   }
   CHECK(names == std::vector<std::string>{"E_GPa", "sigma_w_MPa", "cw", "m", "mu", "mu_wall", "nu"});
-  CHECK(registry.declared_by("cw") == "weakening stiffness-reduction");
+  CHECK_THAT(registry.declared_by("cw"), Catch::StartsWith("weakening stiffness-reduction"));  // and the variants that share it
   CHECK(registry.declared_by("mu") == "the contact law");
 }
