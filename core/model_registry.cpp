@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/number_text.hpp"
+#include "core/size_dependent_weakening.hpp"
 #include "core/units.hpp"
 #include "core/weibull_failure.hpp"
 
@@ -269,6 +270,10 @@ ModelRegistry make_builtin_registry() {
                           "E <- cw * E_initial at the first fracture; at most one fracture per particle (MODEL.md §6)",
                           {cw}},
                          [](const ParameterSet& p) -> std::unique_ptr<Weakening> { return std::make_unique<StiffnessReduction>(p.at("cw")); });
+  registry.add_weakening(
+      {SizeDependentWeakening::registry_name, "Cw(d) = cw (d / 13 mm)^beta, at most 1: the softening after fracture depends on the size",
+       {cw, {"beta", "beta", {}, "", 0.0, {-4.0, 4.0, true, true}, -3.0, 3.0, "exponent of Cw's size dependence (0: the base model)"}}},
+      [](const ParameterSet& p) -> std::unique_ptr<Weakening> { return std::make_unique<SizeDependentWeakening>(p.at("cw"), p.at("beta")); });
   registry.add_fragment_model(
       {NextSmallerSieveFragments::registry_name, "the whole volume of a fractured particle moves to the next smaller sieve (MODEL.md §9)", {}},
       [](const ParameterSet&) -> std::unique_ptr<FragmentModel> { return std::make_unique<NextSmallerSieveFragments>(); });

@@ -1,0 +1,84 @@
+// Variant `weakening size-dependent`: Cw(d) = cw (d / 13 mm)^beta. At beta = 0 it is the base model
+// bit for bit and shares its simulation key; off it, fractured small particles stay stiffer
+// (beta < 0) and the specimen with them.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "core/model_registry.hpp"
+#include "core/simulation.hpp"
+#include "core/size_dependent_weakening.hpp"
+
+namespace fs = std::filesystem;
+
+TEST_CASE("size-dependent weakening: the base law at beta 0, Cw(d) = cw (d / 13 mm)^beta capped at 1 off it", "[weakening][variants]") {
+  const ugm::StiffnessReduction base(0.3);
+  const ugm::SizeDependentWeakening at_base(0.3, 0.0);
+  for (double d : {2e-3, 5.6e-3, 10e-3, 13e-3, 16e-3}) {
+    const ugm::FractureState state{45e9, 45e9, 1, d};
+    CHECK(at_base.after_fracture(state).modulus_Pa == base.after_fracture(state).modulus_Pa);
+  }
+  const ugm::SizeDependentWeakening small_stiffer(0.3, -1.0);
+  CHECK(small_stiffer.stiffness_share(13e-3) == Approx(0.3));
+  CHECK(small_stiffer.stiffness_share(6.5e-3) == Approx(0.6));
+  CHECK(small_stiffer.stiffness_share(1e-3) == 1.0);  // 0.3 * 13 capped
+  CHECK_FALSE(small_stiffer.after_fracture({45e9, 45e9, 1, 6.5e-3}).may_fracture_again);
+  const ugm::SizeDependentWeakening small_softer(0.3, 1.0);
+  CHECK(small_softer.stiffness_share(6.5e-3) == Approx(0.15));
+
+  const ugm::ModelRegistry& registry = ugm::builtin_model_registry();
+  const auto built = registry.make_weakening("size-dependent", {});
+  CHECK(built->parameters().at("beta") == 0.0);
+  CHECK(built->parameters().at("cw") == 0.3);
+  CHECK_THROWS_WITH(registry.make_weakening("size-dependent", {{"beta", 9.0}}), Catch::Contains("beta = 9"));
+}
+
+TEST_CASE("size-dependent weakening in the model: beta needs the variant, beta 0 keys as the base model", "[weakening][variants][parameters]") {
+  ugm::ModelParameters stray;
+  stray.set("beta", -0.5);
+  CHECK_THROWS_WITH(stray.validate(), Catch::Contains("beta") && Catch::Contains("weakening size-dependent"));
+
+  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
+  const ugm::RunOptions options;
+  ugm::ModelParameters base, variant;
+  variant.weakening = "size-dependent";
+  CHECK_NOTHROW(variant.validate());
+  CHECK(ugm::simulation_key(experiment, variant, options) == ugm::simulation_key(experiment, base, options));
+  CHECK(variant.to_json().dump().find("beta") == std::string::npos);  // at its default it is not written
+  variant.set("beta", -0.5);
+  CHECK(ugm::simulation_key(experiment, variant, options) != ugm::simulation_key(experiment, base, options));
+  CHECK(variant.to_json()["beta"] == -0.5);
+  const ugm::ModelParameters back = ugm::ModelParameters::from_json(variant.to_json(), "test");
+  CHECK(back.weakening == "size-dependent");
+  CHECK(back.value("beta") == -0.5);
+}
+
+TEST_CASE("size-dependent weakening on a crushing mini experiment: bit-identical at beta 0, stiffer with beta < 0", "[weakening][variants][simulation]") {
+  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
+  ugm::RunOptions options;
+  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_size_dependent";
+  options.packing_seed = 2;
+  options.strength_seed = 3;
+  ugm::ModelParameters base;
+  base.set("sigma_w_MPa", 150.0);  // many fractures among the 10 mm spheres
+  ugm::ModelParameters at_base = base;
+  at_base.weakening = "size-dependent";
+  const ugm::RunResult a = ugm::simulate(experiment, base, options);
+  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
+  REQUIRE(a.n_fractured > 5);
+  REQUIRE(a.compression.curve.size() == b.compression.curve.size());
+  bool identical = true;
+  for (std::size_t k = 0; k < a.compression.curve.size(); ++k)
+    identical = identical && a.compression.curve[k].force_N == b.compression.curve[k].force_N &&
+                a.compression.curve[k].compression_m == b.compression.curve[k].compression_m;
+  CHECK(identical);
+  CHECK(a.bg_percent == b.bg_percent);
+
+  // (10 mm / 13 mm)^-3 = 2.2: the fractured 10 mm spheres keep 0.66 of E instead of 0.3.
+  ugm::ModelParameters stiffer = at_base;
+  stiffer.set("beta", -3.0);
+  const ugm::RunResult c = ugm::simulate(experiment, stiffer, options);
+  INFO("compression at Pmax: base " << a.compression.compression_at_peak_m << " m, beta -3 " << c.compression.compression_at_peak_m << " m");
+  CHECK(c.compression.compression_at_peak_m < a.compression.compression_at_peak_m);
+}
