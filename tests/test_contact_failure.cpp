@@ -41,7 +41,7 @@ TEST_CASE("the registry's base failure law is Weibull's, with the paper's sigma_
   CHECK(paper->parameters().at("sigma_w_MPa") == Approx(300.0));
   CHECK(paper->parameters().at("m") == 3.87);
   CHECK_THROWS_WITH(registry.make_failure_law("weibull", {{"sigma_w", 300.0}}), Catch::Contains("'sigma_w'"));
-  CHECK_THROWS_WITH(registry.make_failure_law("size-exponent", {}), Catch::Contains("known: weibull"));
+  CHECK_THROWS_WITH(registry.make_failure_law("no-such-law", {}), Catch::Contains("known: weibull"));
 }
 
 TEST_CASE("two spheres in a head-on collision: the weaker fractures at the first step its contact force reaches F_C", "[failure][dem]") {
