@@ -6,6 +6,7 @@
 
 #include "core/number_text.hpp"
 #include "core/size_dependent_weakening.hpp"
+#include "core/size_exponent_failure.hpp"
 #include "core/units.hpp"
 #include "core/weibull_failure.hpp"
 
@@ -265,6 +266,12 @@ ModelRegistry make_builtin_registry() {
        {sigma_w, m}},
       [](const ParameterSet& p) -> std::unique_ptr<FailureLaw> {
         return std::make_unique<WeibullFailure>(WeibullParameters{units::MPa_to_Pa(p.at("sigma_w_MPa")), p.at("m")});
+      });
+  registry.add_failure_law(
+      {SizeExponentFailure::registry_name, "Weibull's law with the loaded volume scaling as R0^alpha instead of R0^3 (sigma_F ~ R0^(-alpha/m))",
+       {sigma_w, m, {"alpha", "alpha", {}, "", 3.0, {0.0, 9.0, false, true}, 0.5, 6.0, "exponent of the loaded volume in Weibull's size effect (3: the base model)"}}},
+      [](const ParameterSet& p) -> std::unique_ptr<FailureLaw> {
+        return std::make_unique<SizeExponentFailure>(WeibullParameters{units::MPa_to_Pa(p.at("sigma_w_MPa")), p.at("m")}, p.at("alpha"));
       });
   registry.add_weakening({StiffnessReduction::registry_name,
                           "E <- cw * E_initial at the first fracture; at most one fracture per particle (MODEL.md §6)",
