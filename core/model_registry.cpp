@@ -7,6 +7,7 @@
 #include "core/number_text.hpp"
 #include "core/size_dependent_weakening.hpp"
 #include "core/size_exponent_failure.hpp"
+#include "core/split_fragments.hpp"
 #include "core/units.hpp"
 #include "core/weibull_failure.hpp"
 
@@ -284,6 +285,11 @@ ModelRegistry make_builtin_registry() {
   registry.add_fragment_model(
       {NextSmallerSieveFragments::registry_name, "the whole volume of a fractured particle moves to the next smaller sieve (MODEL.md §9)", {}},
       [](const ParameterSet&) -> std::unique_ptr<FragmentModel> { return std::make_unique<NextSmallerSieveFragments>(); });
+  registry.add_fragment_model(
+      {SplitFragments::registry_name, "a share of a fractured particle's volume to the next smaller sieve, the rest halving per sieve below",
+       {{"next_sieve_share", "f", {"f"}, "", 1.0, {0.0, 1.0, true, true}, 0.0, 1.0,
+         "share of a fractured particle's volume on the next smaller sieve (1: the base model)"}}},
+      [](const ParameterSet& p) -> std::unique_ptr<FragmentModel> { return std::make_unique<SplitFragments>(p.at("next_sieve_share")); });
   return registry;
 }
 

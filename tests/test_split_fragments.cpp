@@ -1,0 +1,77 @@
+// Variant `fragments split`: a share f to the next smaller sieve, the rest halving per sieve below,
+// the pan keeping what is left. At f = 1 it is the base model bit for bit and keyed as it; below,
+// fines appear in the after-test sieve masses; Bg (the volume that left its class) and the DEM are
+// untouched.
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <numeric>
+
+#include "core/model_registry.hpp"
+#include "core/simulation.hpp"
+#include "core/split_fragments.hpp"
+
+namespace fs = std::filesystem;
+
+TEST_CASE("split fragments: f to the next sieve, the rest halving below, the volume conserved", "[fragments][variants]") {
+  const ugm::SieveSet sieves({2e-3, 4e-3, 8e-3, 16e-3});  // classes: pan, 2-4, 4-8, 8-16, over 16
+  const double d = 12e-3, volume = M_PI / 6.0 * d * d * d;  // on the 8 mm sieve: class 3
+  auto analysis_of = [&](const ugm::FragmentModel& model) {
+    ugm::SieveAnalysis a{std::vector<double>(sieves.class_count(), 0.0)};
+    model.add_fragments(sieves, d, a);
+    return a.class_volume_m3;
+  };
+  const std::vector<double> base = analysis_of(ugm::NextSmallerSieveFragments());
+  CHECK(analysis_of(ugm::SplitFragments(1.0)) == base);
+
+  const std::vector<double> split = analysis_of(ugm::SplitFragments(0.6));
+  CHECK(split[3] == 0.0);
+  CHECK(split[2] == Approx(0.6 * volume));
+  CHECK(split[1] == Approx(0.2 * volume));  // half of the 0.4 left
+  CHECK(split[0] == Approx(0.2 * volume));  // the pan keeps the rest
+  CHECK(std::accumulate(split.begin(), split.end(), 0.0) == Approx(volume).epsilon(1e-14));
+
+  // From the finest sieve everything goes to the pan, as in the base model.
+  ugm::SieveAnalysis fine{std::vector<double>(sieves.class_count(), 0.0)};
+  ugm::SplitFragments(0.3).add_fragments(sieves, 3e-3, fine);
+  CHECK(fine.class_volume_m3[0] == Approx(M_PI / 6.0 * 27e-9));
+
+  CHECK(ugm::builtin_model_registry().make_fragment_model("split", {})->parameters().at("next_sieve_share") == 1.0);
+  CHECK_THROWS_WITH(ugm::builtin_model_registry().make_fragment_model("split", {{"next_sieve_share", 1.5}}), Catch::Contains("1.5"));
+}
+
+TEST_CASE("split fragments on a crushing mini experiment: the base at f 1, fines below it, the same curve and Bg", "[fragments][variants][simulation]") {
+  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
+  ugm::RunOptions options;
+  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_split_fragments";
+  options.packing_seed = 2;
+  options.strength_seed = 3;
+  ugm::ModelParameters base;
+  base.set("sigma_w_MPa", 200.0);
+  ugm::ModelParameters at_base = base;
+  at_base.fragments = "split";
+  CHECK(ugm::simulation_key(experiment, at_base, options) == ugm::simulation_key(experiment, base, options));
+  ugm::ModelParameters split = at_base;
+  split.set("f", 0.4);
+  CHECK(ugm::simulation_key(experiment, split, options) != ugm::simulation_key(experiment, base, options));
+
+  const ugm::RunResult a = ugm::simulate(experiment, base, options);
+  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
+  const ugm::RunResult c = ugm::simulate(experiment, split, options);
+  REQUIRE(a.n_fractured > 0);
+  CHECK(b.retained_after_percent == a.retained_after_percent);
+  CHECK(b.bg_percent == a.bg_percent);
+  CHECK(c.compression.curve.size() == a.compression.curve.size());
+  CHECK(c.compression.peak_force_N == a.compression.peak_force_N);
+  CHECK(c.n_fractured == a.n_fractured);
+  CHECK(c.bg_percent == Approx(a.bg_percent).epsilon(1e-12));
+  // The base model puts the fractured 10 mm spheres on the 4 mm sieve; f 0.4 leaves 40 % there
+  // and the rest below, down to the pan.
+  const std::size_t next = 7;  // sieves 0.063 ... 22.4 mm: class k is retained on sieve k - 1, class 7 on 4 mm
+  REQUIRE(a.sieves_mm.at(next - 1) == 4.0);
+  const double moved = a.retained_after_percent[next] - a.retained_before_percent[next];
+  REQUIRE(moved > 0.0);
+  CHECK(c.retained_after_percent[next] - c.retained_before_percent[next] == Approx(0.4 * moved));
+  CHECK(c.retained_after_percent.front() > a.retained_after_percent.front());  // fines in the pan
+}
