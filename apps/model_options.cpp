@@ -41,6 +41,20 @@ void add_model_parameter_options(CLI::App& cmd, ModelParameters& p) {
     const std::string owners = registry.is_base_parameter(d.name) ? "" : "; read by " + registry.declared_by(d.name);
     add_model_parameter_option(cmd, p, d.name, d.meaning + (d.unit.empty() ? "" : " (" + d.unit + ")") + ", " + d.expected() + owners);
   }
+  cmd.add_option_function<std::vector<std::string>>(
+         "--set",
+         [&p](const std::vector<std::string>& assignments) {
+           for (const std::string& text : assignments) {
+             const auto eq = text.find('=');
+             char* end = nullptr;
+             const double v = eq == std::string::npos ? 0.0 : std::strtod(text.c_str() + eq + 1, &end);
+             if (eq == std::string::npos || end == text.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v))
+               throw std::invalid_argument("--set '" + text.substr(0, 80) + "': expected NAME=VALUE, VALUE a finite number");
+             p.set(text.substr(0, eq), v);
+           }
+         },
+         "a parameter by its name or alias, NAME=VALUE (repeatable; the same as its own flag), e.g. --set beta=-0.5")
+      ->type_name("NAME=VALUE");
   cmd.add_option("--failure", p.failure, "contact failure: " + variant_list(registry.failure_laws()))->capture_default_str();
   cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + variant_list(registry.weakenings()))->capture_default_str();
   cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + variant_list(registry.fragment_models()))

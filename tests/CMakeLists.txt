@@ -137,6 +137,14 @@ add_test(NAME cli.experiments_show_handmade_json
 add_test(NAME cli.experiments_show_plot
   COMMAND ${expect} 0 "plot: .*handmade_band.png"
           ${cli} experiments show ${CMAKE_CURRENT_SOURCE_DIR}/experiments/handmade_lab --plot ${CMAKE_CURRENT_BINARY_DIR}/handmade_band.png)
+# synth plants a variant: its parameter, set by name, is in the provenance that --regenerate reads.
+add_test(NAME cli.synth_plants_a_variant
+  COMMAND ${expect} 0 "\"beta\": -0.5,.*\"weakening\": \"size-dependent\""
+          sh -c "${cli} synth --experiment ${mini} --repetitions 1 --weakening size-dependent --set beta=-0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/synth_variant --cache ${CMAKE_CURRENT_BINARY_DIR}/synth_variant_cache --quiet && cat ${CMAKE_CURRENT_BINARY_DIR}/synth_variant/experiment.json")
+add_test(NAME cli.simulate_refuses_a_parameter_its_variant_does_not_read
+  COMMAND ${expect} 1 "beta = -0.5 belongs to weakening size-dependent" ${cli} simulate --experiment ${mini} --set beta=-0.5)
+add_test(NAME cli.simulate_refuses_a_bad_assignment
+  COMMAND ${expect} 1 "--set 'beta': expected NAME=VALUE" ${cli} simulate --experiment ${mini} --set beta)
 add_test(NAME cli.synth_rejects_bad_parameter
   COMMAND ${CMAKE_COMMAND} -E env EXPECT_NO_FILE=${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw ${expect} 1 "cw = 0.*0 < Cw <= 1"
           ${cli} synth --experiment ${mini} --cw 0 --out ${CMAKE_CURRENT_BINARY_DIR}/bad_synth/cw --quiet)
