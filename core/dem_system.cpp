@@ -63,11 +63,15 @@ NormalLaw DemSystem::wall_law(std::uint32_t i) const {
 
 void DemSystem::enable_failure(const FailureLaw& failure, const Weakening& weakening,
                                const std::vector<double>& quantiles) {
-  if (quantiles.size() != particles_.size())
-    throw std::invalid_argument("enable_failure: " + std::to_string(quantiles.size()) + " quantiles for " +
-                                std::to_string(particles_.size()) + " particles");
+  const std::size_t n = particles_.size();
+  const std::size_t per_particle = static_cast<std::size_t>(std::max(1, weakening.max_fractures()));
+  if (quantiles.size() != n * per_particle)
+    throw std::invalid_argument("enable_failure: " + std::to_string(quantiles.size()) + " quantiles for " + std::to_string(n) +
+                                " particles that may fracture " + std::to_string(per_particle) + " times each");
   failure_ = &failure;
   weakening_ = &weakening;
+  later_quantiles_.assign(quantiles.begin() + static_cast<std::ptrdiff_t>(n), quantiles.end());
+  broke_this_step_.assign(n, 0);
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     particles_.strength_factor[i] = failure.strength_factor(quantiles[i]);
     particles_.may_fracture[i] = 1;
@@ -277,13 +281,19 @@ void DemSystem::apply_fractures() {
   Particles& p = particles_;
   std::vector<std::uint32_t> changed;
   auto fracture = [&](std::uint32_t i, ContactKind kind, std::uint32_t partner, double force, double critical) {
-    if (!p.may_fracture[i]) return;  // already broke this step through another contact
+    if (!p.may_fracture[i] || broke_this_step_[i]) return;  // once per step, whatever the contacts
+    broke_this_step_[i] = 1;
     p.fracture_count[i] += 1;
     p.fractured[i] = 1;
     const WeakeningOutcome outcome = weakening_->after_fracture(
         {p.initial_modulus[i], p.youngs_modulus[i], p.fracture_count[i], 2.0 * p.radius[i]});
     p.youngs_modulus[i] = outcome.modulus_Pa;
     p.may_fracture[i] = outcome.may_fracture_again;
+    if (outcome.may_fracture_again) {
+      // A fresh strength for the fragment, its quantile the next of its own, for its smaller size.
+      const std::size_t later = static_cast<std::size_t>(p.fracture_count[i] - 1) * p.size() + i;
+      p.strength_factor[i] = failure_->strength_factor(later_quantiles_.at(later)) * failure_->strength_scale_for_size(outcome.fragment_size_ratio);
+    }
     fractures_.push_back({i, time_s_, mould_.head_z_m, p.x[i], p.y[i], p.z[i], 2.0 * p.radius[i], kind, partner,
                           force, critical});
     changed.push_back(i);
@@ -299,7 +309,10 @@ void DemSystem::apply_fractures() {
       if (walls_[wall][i].breaks)
         fracture(i, kinds[wall], i, walls_[wall][i].normal_force_N, critical_force_N(p.strength_factor[i], wall_radius_factor_[i]));
   // The weakened modulus acts from the next force evaluation on (MODEL.md §6).
-  for (std::uint32_t i : changed) refresh_laws_of(i);
+  for (std::uint32_t i : changed) {
+    refresh_laws_of(i);
+    broke_this_step_[i] = 0;
+  }
 }
 
 void DemSystem::step(double dt_s) {

@@ -152,6 +152,8 @@ class DemSystem {
   TangentialLaw wall_tangential_;
   const FailureLaw* failure_ = nullptr;
   const Weakening* weakening_ = nullptr;
+  std::vector<double> later_quantiles_;      // the strength quantiles of second and later fractures
+  std::vector<std::uint8_t> broke_this_step_;
 
   std::vector<PairContact> pairs_;
   // Kept apart from the records: the consolidation gathers these for every particle, every step,

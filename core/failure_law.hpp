@@ -18,6 +18,9 @@ class FailureLaw {
   virtual ParameterSet parameters() const = 0;
   virtual double strength_factor(double quantile) const = 0;
   virtual double radius_factor(double effective_radius_m) const = 0;
+  // How much stronger a fragment of `size_ratio` times the particle's size is (the law's size effect
+  // on the failure stress); a particle that may fracture again draws its next strength for it.
+  virtual double strength_scale_for_size(double size_ratio) const = 0;
 };
 
 inline double critical_force_N(double strength_factor, double radius_factor) { return strength_factor * radius_factor; }

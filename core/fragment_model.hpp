@@ -16,9 +16,9 @@ class FragmentModel {
   virtual ~FragmentModel() = default;
   virtual std::string name() const = 0;
   virtual ParameterSet parameters() const = 0;
-  // Adds the volume of one fractured sphere to `analysis`, spread over the size classes.
-  virtual void add_fragments(const SieveSet& sieves, double diameter_m,
-                             SieveAnalysis& analysis) const = 0;
+  // Adds the volume of a sphere that fractured in size class `parent_class` to `analysis`, spread
+  // over the classes below it.
+  virtual void add_fragments(const SieveSet& sieves, std::size_t parent_class, double volume_m3, SieveAnalysis& analysis) const = 0;
 };
 
 // The base model: the whole volume moves to the next smaller sieve (a particle retained on 8 mm
@@ -28,10 +28,14 @@ class NextSmallerSieveFragments final : public FragmentModel {
   static constexpr const char* registry_name = "next-smaller-sieve";
   std::string name() const override { return registry_name; }
   ParameterSet parameters() const override { return {}; }
-  void add_fragments(const SieveSet& sieves, double diameter_m, SieveAnalysis& analysis) const override;
+  void add_fragments(const SieveSet& sieves, std::size_t parent_class, double volume_m3, SieveAnalysis& analysis) const override;
 };
 
 // Sieve analysis after a test: intact spheres by their size, fractured ones by the fragment model.
+// A sphere fractured k times fractures, for the sieves, from k - 1 classes below its own (its
+// earlier fragments' class); one that would start below the finest sieve is all in the pan.
+SieveAnalysis sieve_after_fracture(const SieveSet& sieves, const std::vector<double>& diameters_m,
+                                   const std::vector<int>& fracture_counts, const FragmentModel& fragments);
 SieveAnalysis sieve_after_fracture(const SieveSet& sieves, const std::vector<double>& diameters_m,
                                    const std::vector<bool>& fractured, const FragmentModel& fragments);
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/number_text.hpp"
+#include "core/repeated_weakening.hpp"
 #include "core/size_dependent_weakening.hpp"
 #include "core/size_exponent_failure.hpp"
 #include "core/split_fragments.hpp"
@@ -282,6 +283,13 @@ ModelRegistry make_builtin_registry() {
       {SizeDependentWeakening::registry_name, "Cw(d) = cw (d / 13 mm)^beta, at most 1: the softening after fracture depends on the size",
        {cw, {"beta", "beta", {}, "", 0.0, {-4.0, 4.0, true, true}, -3.0, 3.0, "exponent of Cw's size dependence (0: the base model)"}}},
       [](const ParameterSet& p) -> std::unique_ptr<Weakening> { return std::make_unique<SizeDependentWeakening>(p.at("cw"), p.at("beta")); });
+  registry.add_weakening(
+      {RepeatedWeakening::registry_name,
+       "a fractured particle may fracture again, up to max_fractures times: E <- cw E and one sieve down each time, a fresh strength "
+       "for a fragment of 1/sqrt(2) its size",
+       {cw, {"max_fractures", "n", {"n"}, "", 1.0, {1.0, 10.0, true, true}, 1.0, 5.0,
+             "most fractures per particle, a whole number (1: the base model)"}}},
+      [](const ParameterSet& p) -> std::unique_ptr<Weakening> { return std::make_unique<RepeatedWeakening>(p.at("cw"), p.at("max_fractures")); });
   registry.add_fragment_model(
       {NextSmallerSieveFragments::registry_name, "the whole volume of a fractured particle moves to the next smaller sieve (MODEL.md §9)", {}},
       [](const ParameterSet&) -> std::unique_ptr<FragmentModel> { return std::make_unique<NextSmallerSieveFragments>(); });

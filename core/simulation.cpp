@@ -115,7 +115,8 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   const auto weakening = registry.make_weakening(parameters.weakening, parameters.values_of_variant("weakening", parameters.weakening));
   const auto fragments = registry.make_fragment_model(parameters.fragments, parameters.values_of_variant("fragments", parameters.fragments));
   SeededRandom strength(options.strength_seed);
-  std::vector<double> quantiles(result.n_particles);
+  // One quantile per particle per fracture it may undergo, the first ones as always.
+  std::vector<double> quantiles(result.n_particles * static_cast<std::size_t>(std::max(1, weakening->max_fractures())));
   for (double& u : quantiles) u = strength.uniform_open();
   if (parameters.breakage) system.enable_failure(*failure, *weakening, quantiles);
 
@@ -147,15 +148,15 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   for (double s : experiment.sieves_mm) sieves_m.push_back(units::mm_to_m(s));
   const SieveSet sieves(sieves_m);
   std::vector<double> diameters;
-  std::vector<bool> fractured;
+  std::vector<int> fracture_counts;
   for (std::size_t i = 0; i < result.n_particles; ++i) {
     diameters.push_back(2.0 * system.particles().radius[i]);
-    fractured.push_back(system.particles().fractured[i] != 0);
-    result.n_fractured += fractured.back();
+    fracture_counts.push_back(system.particles().fracture_count[i]);
+    result.n_fractured += system.particles().fractured[i] != 0;
   }
   result.sieves_mm = experiment.sieves_mm;
   result.retained_before_percent = sieve_spheres(sieves, diameters).retained_percent();
-  result.retained_after_percent = sieve_after_fracture(sieves, diameters, fractured, *fragments).retained_percent();
+  result.retained_after_percent = sieve_after_fracture(sieves, diameters, fracture_counts, *fragments).retained_percent();
   result.bg_percent = breakage_index_percent(result.retained_before_percent, result.retained_after_percent);
   return result;
 }

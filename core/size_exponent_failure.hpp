@@ -39,6 +39,7 @@ class SizeExponentFailure final : public FailureLaw {
   double radius_factor(double effective_radius_m) const override {
     return std::pow(effective_radius_m, 2.0 - alpha_ / weibull_.weibull_modulus);
   }
+  double strength_scale_for_size(double size_ratio) const override { return std::pow(size_ratio, -alpha_ / weibull_.weibull_modulus); }
 
  private:
   WeibullParameters weibull_;

@@ -26,9 +26,7 @@ class SplitFragments final : public FragmentModel {
   }
   std::string name() const override { return registry_name; }
   ParameterSet parameters() const override { return {{"next_sieve_share", share_}}; }
-  void add_fragments(const SieveSet& sieves, double diameter_m, SieveAnalysis& analysis) const override {
-    const double volume = M_PI / 6.0 * diameter_m * diameter_m * diameter_m;
-    const std::size_t parent = sieves.size_class(diameter_m);
+  void add_fragments(const SieveSet&, std::size_t parent, double volume, SieveAnalysis& analysis) const override {
     if (parent <= 1 || share_ == 1.0) {  // from the finest sieve or the pan there is only the pan below
       analysis.class_volume_m3.at(parent == 0 ? 0 : parent - 1) += volume;
       return;

@@ -18,6 +18,9 @@ struct FractureState {
 struct WeakeningOutcome {
   double modulus_Pa;           // E from the next force evaluation on
   bool may_fracture_again;
+  // With may_fracture_again: the size its next strength is drawn for, as a share of its original
+  // diameter (the failure law turns it into Weibull's size effect; the DEM sphere keeps its size).
+  double fragment_size_ratio = 1.0;
 };
 
 class Weakening {
@@ -26,6 +29,9 @@ class Weakening {
   virtual std::string name() const = 0;
   virtual ParameterSet parameters() const = 0;
   virtual WeakeningOutcome after_fracture(const FractureState& state) const = 0;
+  // The most fractures one particle may undergo: the simulation draws that many strength quantiles
+  // per particle (the first as always, so a variant at 1 draws what the base model draws).
+  virtual int max_fractures() const { return 1; }
 };
 
 // The base model: E <- Cw * E_initial, once; a particle fractures at most once.

@@ -57,6 +57,10 @@ double WeibullFailure::strength_factor(double quantile) const {
                   1.0 / parameters_.weibull_modulus);
 }
 
+double WeibullFailure::strength_scale_for_size(double size_ratio) const {
+  return std::pow(size_ratio, -3.0 / parameters_.weibull_modulus);
+}
+
 double WeibullFailure::radius_factor(double effective_radius_m) const {
   return std::pow(effective_radius_m, 2.0 - 3.0 / parameters_.weibull_modulus);
 }

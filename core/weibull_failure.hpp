@@ -35,6 +35,8 @@ class WeibullFailure final : public FailureLaw {
   // radius_factor = R0^(2 - 3/m).
   double strength_factor(double quantile) const override;
   double radius_factor(double effective_radius_m) const override;
+  // sigma_F ~ R0^(-3/m) (eq. 16): size_ratio^(-3/m).
+  double strength_scale_for_size(double size_ratio) const override;
 
  private:
   WeibullParameters parameters_;

@@ -58,10 +58,10 @@ TEST_CASE("the base fragment model moves a fractured particle to the next smalle
   }
   SECTION("what passes the finest sieve stays in the pan") {
     const std::vector<double> d = {0.05e-3, 13e-3};
-    const auto after = ugm::sieve_after_fracture(sieves, d, {true, false}, fragments);
+    const auto after = ugm::sieve_after_fracture(sieves, d, std::vector<bool>{true, false}, fragments);
     CHECK(after.class_volume_m3[0] > 0.0);
     CHECK(after.total() == Approx(ugm::sieve_spheres(sieves, d).total()));
   }
-  CHECK_THROWS_WITH(ugm::sieve_after_fracture(sieves, {1e-3}, {true, false}, fragments),
+  CHECK_THROWS_WITH(ugm::sieve_after_fracture(sieves, {1e-3}, std::vector<bool>{true, false}, fragments),
                     Catch::Contains("1 diameters but 2"));
 }

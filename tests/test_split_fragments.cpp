@@ -19,7 +19,7 @@ TEST_CASE("split fragments: f to the next sieve, the rest halving below, the vol
   const double d = 12e-3, volume = M_PI / 6.0 * d * d * d;  // on the 8 mm sieve: class 3
   auto analysis_of = [&](const ugm::FragmentModel& model) {
     ugm::SieveAnalysis a{std::vector<double>(sieves.class_count(), 0.0)};
-    model.add_fragments(sieves, d, a);
+    model.add_fragments(sieves, sieves.size_class(d), volume, a);
     return a.class_volume_m3;
   };
   const std::vector<double> base = analysis_of(ugm::NextSmallerSieveFragments());
@@ -34,7 +34,7 @@ TEST_CASE("split fragments: f to the next sieve, the rest halving below, the vol
 
   // From the finest sieve everything goes to the pan, as in the base model.
   ugm::SieveAnalysis fine{std::vector<double>(sieves.class_count(), 0.0)};
-  ugm::SplitFragments(0.3).add_fragments(sieves, 3e-3, fine);
+  ugm::SplitFragments(0.3).add_fragments(sieves, sieves.size_class(3e-3), M_PI / 6.0 * 27e-9, fine);
   CHECK(fine.class_volume_m3[0] == Approx(M_PI / 6.0 * 27e-9));
 
   CHECK(ugm::builtin_model_registry().make_fragment_model("split", {})->parameters().at("next_sieve_share") == 1.0);
