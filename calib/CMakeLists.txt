@@ -4,6 +4,7 @@ find_package(SQLite3 REQUIRED)
 find_package(NLopt REQUIRED)
 add_library(ugm_calib
   measured_band.cpp
+  instrument_reading.cpp
   synthetic_lab.cpp
   sqlite_handle.cpp
   run_database.cpp

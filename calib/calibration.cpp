@@ -19,6 +19,7 @@
 #include <numeric>
 #include <thread>
 
+#include "calib/instrument_reading.hpp"
 #include "calib/measured_band.hpp"
 #include "calib/recorded_simulation.hpp"
 #include "core/build_version.hpp"
@@ -178,6 +179,10 @@ void FitSpec::validate() const {
       throw std::invalid_argument("--fit " + fit[i] + ": not a parameter of the model chosen (failure " + start.failure + ", weakening " +
                                   start.weakening + ", fragments " + start.fragments + "); it belongs to " +
                                   builtin_model_registry().declared_by(fit[i]));
+    for (const auto& d : builtin_model_registry().variant(ModelRole::instrument, start.instrument).parameters)
+      if (d.name == fit[i])
+        throw std::invalid_argument("--fit " + fit[i] + ": an instrument parameter acts on the measured record, which a fit reads once; "
+                                    "fix it with --set (ugmcalib diagnose is to fit it)");
     const double x = start.value(fit[i]);
     if (!(b.lower < b.upper))
       throw std::invalid_argument("bounds of " + fit[i] + ": [" + number_text(b.lower) + ", " + number_text(b.upper) + "]; expected lower < upper");
@@ -226,7 +231,9 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   const std::size_t n_exp = experiments.size();
   const bool joint = n_exp > 1;
   std::vector<MeasuredTargets> targets;
-  for (const Experiment& e : experiments) targets.push_back(measured_targets(e, spec.objective, static_cast<std::size_t>(spec.seeds)));
+  // The record as the start point's instrument reads it (its parameters are not fitted: below).
+  for (const Experiment& e : experiments)
+    targets.push_back(measured_targets(as_read_by(e, spec.start), spec.objective, static_cast<std::size_t>(spec.seeds)));
   const std::string fit_name = fit_name_of(experiments);
   const auto start_time = std::chrono::steady_clock::now();
   const std::size_t n = spec.fit.size();
@@ -442,6 +449,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
     }
   }
   if (best.failure != builtin_model_registry().base_variant(ModelRole::failure)) parameters["failure"] = best.failure;
+  if (best.instrument != builtin_model_registry().base_variant(ModelRole::instrument)) parameters["instrument"] = best.instrument;
   parameters["weakening"] = best.weakening;
   parameters["fragments"] = best.fragments;
   nlohmann::ordered_json correlation = nlohmann::ordered_json::array();

@@ -10,6 +10,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "calib/curve_scatter.hpp"
+#include "calib/instrument_reading.hpp"
 #include "calib/measured_band.hpp"
 #include "core/packing_descriptors.hpp"
 #include "core/packing_store.hpp"
@@ -135,9 +136,10 @@ std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds) {
   return pairs;
 }
 
-ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& recorded, const ModelParameters& parameters,
                                 const ScatterSpec& spec, const std::function<void(const std::string&)>& progress) {
   spec.validate();
+  const Experiment experiment = as_read_by(recorded, parameters);
   const std::vector<double> ms = spec.m_values.empty() ? std::vector<double>{parameters.value("m")} : spec.m_values;
   const std::vector<SeedPair> pairs = scatter_seed_pairs(spec.vary, spec.seeds);
 

@@ -60,7 +60,9 @@ LoadingCurve loading_branch(const RunResult& result) {
 }
 
 // The logger: a row every random step of piston travel, raw piston position, noisy force.
-std::string logger_csv(const LoadingCurve& curve, double compliance_mm_per_N, const LabModel& lab, SeededRandom& rng) {
+// `instrument`: the error the record carries beyond the stated compliance (none for the base model).
+std::string logger_csv(const LoadingCurve& curve, double compliance_mm_per_N, const Instrument& instrument, const LabModel& lab,
+                       SeededRandom& rng) {
   std::string out = "displacement_mm,force_kN\n";
   const int u_decimals = decimals_of(lab.displacement_resolution_mm), f_decimals = decimals_of(lab.force_resolution_kN);
   const double u_end = curve.compression_mm.back();
@@ -70,7 +72,9 @@ std::string logger_csv(const LoadingCurve& curve, double compliance_mm_per_N, co
     const bool last = u >= u_end;
     if (last) u = u_end;
     const double true_force_kN = curve.force_at(u);
-    const double piston = round_to(u + units::kN_to_N(true_force_kN) * compliance_mm_per_N, lab.displacement_resolution_mm);
+    const double u_m = units::mm_to_m(u), force_N = units::kN_to_N(true_force_kN);
+    const double instrument_error_mm = units::m_to_mm(instrument.recorded_m(u_m, force_N) - u_m);  // exactly 0 as recorded
+    const double piston = round_to(u + instrument_error_mm + units::kN_to_N(true_force_kN) * compliance_mm_per_N, lab.displacement_resolution_mm);
     const double force = round_to(std::max(0.0, true_force_kN + rng.gaussian(lab.load_cell_noise_kN)), lab.force_resolution_kN);
     // The piston never moves back under displacement control; where the specimen springs back at a
     // load drop the logger waits until the piston passes its last written position.
@@ -189,6 +193,8 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
   nlohmann::ordered_json dataset = read_ordered(definition.definition_file);
   dataset.erase("repetitions");
   SeededRandom rng(lab.noise_seed);
+  const auto instrument = builtin_model_registry().make_instrument(spec.parameters.instrument,
+                                                                   spec.parameters.values_of_variant("instrument", spec.parameters.instrument));
   nlohmann::ordered_json repetitions = nlohmann::ordered_json::array();
   nlohmann::ordered_json generator_reps = nlohmann::ordered_json::array();
   std::vector<std::pair<std::string, std::string>> curve_files;
@@ -211,7 +217,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
     const LoadingCurve curve = loading_branch(result);
     if (curve.compression_mm.size() < 2) throw std::runtime_error("synth: repetition " + id + " recorded no loading curve");
     const std::string curve_name = id + "_curve.csv";
-    curve_files.emplace_back(curve_name, logger_csv(curve, definition.machine_compliance_mm_per_N, lab, rng));
+    curve_files.emplace_back(curve_name, logger_csv(curve, definition.machine_compliance_mm_per_N, *instrument, lab, rng));
 
     const double loss = lab.sieving_loss_max_percent / 100.0 * rng.uniform_open();
     double pan_before = 0.0, pan_after = 0.0;

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "calib/instrument_reading.hpp"
 #include "calib/measured_band.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
@@ -142,10 +143,11 @@ CurveComparison compare_curves(const Experiment& experiment, const std::vector<R
   return c;
 }
 
-ExperimentValidation validate_experiment(const std::filesystem::path& database, const Experiment& experiment,
+ExperimentValidation validate_experiment(const std::filesystem::path& database, const Experiment& recorded,
                                          const ModelParameters& parameters, const ParameterUncertainty& uncertainty,
                                          const ValidationSpec& spec, const std::function<void(const std::string&)>& progress) {
   spec.validate();
+  const Experiment experiment = as_read_by(recorded, parameters);
   if (!experiment.has_measurements())
     throw std::invalid_argument(experiment.id + ": no repetitions, so nothing to validate against (" + experiment.definition_file.string() + ")");
   std::vector<double> meas_bg, meas_peak;

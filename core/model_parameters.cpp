@@ -18,9 +18,9 @@ const ParameterDeclaration& declaration_of(const std::string& name) {
 }
 
 ModelRole role_of(const std::string& role) {
-  for (ModelRole r : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+  for (ModelRole r : all_model_roles)
     if (role == role_name(r)) return r;
-  throw std::invalid_argument("unknown model role '" + role + "'; expected failure, weakening or fragments");
+  throw std::invalid_argument("unknown model role '" + role + "'; expected failure, weakening, fragments or instrument");
 }
 
 }  // namespace
@@ -33,8 +33,22 @@ double ModelParameters::value(const std::string& name) const {
 
 void ModelParameters::set(const std::string& name, double value) { set_[declaration_of(name).name] = value; }
 
+const std::string& ModelParameters::variant_of(ModelRole role) const { return const_cast<ModelParameters*>(this)->variant_of(role); }
+
+std::string& ModelParameters::variant_of(ModelRole role) {
+  switch (role) {
+    case ModelRole::failure: return failure;
+    case ModelRole::weakening: return weakening;
+    case ModelRole::fragments: return fragments;
+    case ModelRole::instrument: return instrument;
+  }
+  throw std::logic_error("ModelParameters: unknown role");
+}
+
 std::vector<ParameterDeclaration> ModelParameters::declarations() const {
-  return builtin_model_registry().parameters_of(failure, weakening, fragments);
+  std::vector<std::string> chosen;
+  for (ModelRole role : all_model_roles) chosen.push_back(variant_of(role));
+  return builtin_model_registry().parameters_of(chosen);
 }
 
 ParameterSet ModelParameters::values() const {
@@ -56,7 +70,7 @@ void ModelParameters::validate() const {
     if (std::none_of(chosen.begin(), chosen.end(), [&](const ParameterDeclaration& d) { return d.name == name; }))
       throw std::invalid_argument("parameter " + name + " = " + number_text(value) + " belongs to " + registry.declared_by(name) +
                                   "; the model chosen (failure " + failure + ", weakening " + weakening + ", fragments " + fragments +
-                                  ") does not read it");
+                                  ", instrument " + instrument + ") does not read it");
   }
   for (const auto& d : chosen) d.check(value(d.name));
 }
@@ -64,8 +78,8 @@ void ModelParameters::validate() const {
 ModelParameters ModelParameters::canonical() const {
   const ModelRegistry& registry = builtin_model_registry();
   ModelParameters c = *this;
-  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments}) {
-    std::string& chosen = role == ModelRole::failure ? c.failure : role == ModelRole::weakening ? c.weakening : c.fragments;
+  for (ModelRole role : all_model_roles) {
+    std::string& chosen = c.variant_of(role);
     const std::string& base = registry.base_variant(role);
     if (chosen == base) continue;
     const VariantInfo& variant = registry.variant(role, chosen);
@@ -86,6 +100,14 @@ ModelParameters ModelParameters::canonical() const {
   return c;
 }
 
+ModelParameters ModelParameters::for_simulation() const {
+  ModelParameters s = canonical();
+  const ModelRegistry& registry = builtin_model_registry();
+  for (const auto& d : registry.variant(ModelRole::instrument, s.instrument).parameters) s.set_.erase(d.name);
+  s.instrument = registry.base_variant(ModelRole::instrument);
+  return s;
+}
+
 nlohmann::ordered_json ModelParameters::to_json() const {
   const ModelRegistry& registry = builtin_model_registry();
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
@@ -94,6 +116,7 @@ nlohmann::ordered_json ModelParameters::to_json() const {
     if (registry.is_base_parameter(d.name) || v != d.default_value) j[d.name] = v;
   }
   if (failure != registry.base_variant(ModelRole::failure)) j["failure"] = failure;
+  if (instrument != registry.base_variant(ModelRole::instrument)) j["instrument"] = instrument;
   j["weakening"] = weakening;
   j["fragments"] = fragments;
   if (!breakage) j["breakage"] = false;
@@ -104,7 +127,8 @@ ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::s
   if (!j.is_object()) throw std::invalid_argument(where + ": value " + j.dump() + " is not an object of model parameters");
   const ModelRegistry& registry = builtin_model_registry();
   ModelParameters p;
-  const std::pair<const char*, std::string*> names[] = {{"failure", &p.failure}, {"weakening", &p.weakening}, {"fragments", &p.fragments}};
+  const std::pair<const char*, std::string*> names[] = {
+      {"failure", &p.failure}, {"weakening", &p.weakening}, {"fragments", &p.fragments}, {"instrument", &p.instrument}};
   for (const auto& [key, value] : j.items()) {
     bool known = false;
     if (const ParameterDeclaration* d = registry.find_parameter(key); d && d->name == key) {
@@ -122,7 +146,7 @@ ModelParameters ModelParameters::from_json(const nlohmann::json& j, const std::s
     }
     if (!known)
       throw std::invalid_argument(where + ": unknown model parameter '" + key + "'; expected " + registry.parameter_names_text() +
-                                  ", failure, weakening, fragments, breakage");
+                                  ", failure, weakening, fragments, instrument, breakage");
   }
   return p;
 }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/fragment_model.hpp"
+#include "core/instrument.hpp"
 #include "core/parameter_declaration.hpp"
 #include "core/parameter_set.hpp"
 #include "core/weakening.hpp"
@@ -16,11 +17,14 @@
 
 namespace ugm {
 
+enum class ModelRole;
+
 class ModelParameters {
  public:
   std::string failure = WeibullFailure::registry_name;
   std::string weakening = StiffnessReduction::registry_name;
   std::string fragments = NextSmallerSieveFragments::registry_name;
+  std::string instrument = AsRecorded::registry_name;  // a model of the test: never simulated, never in a simulation key
   // false: no contact ever fails (the paper's stage 1 fits E with breakage switched off). Written to
   // JSON only when false, so the keys and files of ordinary runs are what they were before it existed.
   bool breakage = true;
@@ -43,9 +47,15 @@ class ModelParameters {
   // The same model with each variant whose own parameters are all at their defaults (it is then
   // the base model) named as its role's base variant: equal models get equal simulation keys.
   ModelParameters canonical() const;
+  // What a simulation depends on: canonical(), the instrument as recorded (it acts on the measured
+  // record only).
+  ModelParameters for_simulation() const;
+  // The variant chosen for a role.
+  const std::string& variant_of(ModelRole role) const;
+  std::string& variant_of(ModelRole role);
   // Canonical form: the base model's parameters in key order always (the keys of every recorded run
   // depend on it), a variant's own parameters only where they differ from their defaults, then the
-  // variants (failure only when not the base one) and breakage only when false.
+  // variants (failure and instrument only when not the base one) and breakage only when false.
   nlohmann::ordered_json to_json() const;
   // The inverse of to_json; keys absent keep their defaults, unknown keys and wrong types are
   // refused with a message naming `where`, the key and the value. Not validated: call validate().

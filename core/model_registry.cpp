@@ -56,6 +56,7 @@ const char* role_name(ModelRole role) {
     case ModelRole::failure: return "failure";
     case ModelRole::weakening: return "weakening";
     case ModelRole::fragments: return "fragments";
+    case ModelRole::instrument: return "instrument";
   }
   return "?";
 }
@@ -120,6 +121,13 @@ void ModelRegistry::add_failure_law(VariantInfo info, FailureFactory factory) {
   failure_laws_.push_back({std::move(info), std::move(factory)});
 }
 
+void ModelRegistry::add_instrument(VariantInfo info, InstrumentFactory factory) {
+  require_new_name(instruments_, "instrument", info.name);
+  declare(info.parameters);
+  instruments_.push_back({std::move(info), std::move(factory)});
+}
+
+std::vector<VariantInfo> ModelRegistry::instruments() const { return infos(instruments_); }
 std::vector<VariantInfo> ModelRegistry::weakenings() const { return infos(weakenings_); }
 std::vector<VariantInfo> ModelRegistry::fragment_models() const { return infos(fragment_models_); }
 std::vector<VariantInfo> ModelRegistry::failure_laws() const { return infos(failure_laws_); }
@@ -129,6 +137,7 @@ std::vector<VariantInfo> ModelRegistry::variants(ModelRole role) const {
     case ModelRole::failure: return failure_laws();
     case ModelRole::weakening: return weakenings();
     case ModelRole::fragments: return fragment_models();
+    case ModelRole::instrument: return instruments();
   }
   return {};
 }
@@ -138,6 +147,7 @@ const VariantInfo& ModelRegistry::variant(ModelRole role, const std::string& nam
     case ModelRole::failure: return find_entry(failure_laws_, "failure", name).info;
     case ModelRole::weakening: return find_entry(weakenings_, "weakening", name).info;
     case ModelRole::fragments: return find_entry(fragment_models_, "fragment", name).info;
+    case ModelRole::instrument: return find_entry(instruments_, "instrument", name).info;
   }
   throw std::logic_error("ModelRegistry: unknown role");
 }
@@ -151,6 +161,7 @@ const std::string& ModelRegistry::base_variant(ModelRole role) const {
     case ModelRole::failure: return first(failure_laws_);
     case ModelRole::weakening: return first(weakenings_);
     case ModelRole::fragments: return first(fragment_models_);
+    case ModelRole::instrument: return first(instruments_);
   }
   throw std::logic_error("ModelRegistry: unknown role");
 }
@@ -174,12 +185,10 @@ void add_once(std::vector<ParameterDeclaration>& to, const std::vector<Parameter
 }
 }  // namespace
 
-std::vector<ParameterDeclaration> ModelRegistry::parameters_of(const std::string& failure, const std::string& weakening,
-                                                               const std::string& fragments) const {
+std::vector<ParameterDeclaration> ModelRegistry::parameters_of(const std::vector<std::string>& variant_per_role) const {
+  if (variant_per_role.size() != std::size(all_model_roles)) throw std::logic_error("parameters_of: one variant per role expected");
   std::vector<ParameterDeclaration> out = material_;
-  add_once(out, variant(ModelRole::failure, failure).parameters);
-  add_once(out, variant(ModelRole::weakening, weakening).parameters);
-  add_once(out, variant(ModelRole::fragments, fragments).parameters);
+  for (std::size_t r = 0; r < variant_per_role.size(); ++r) add_once(out, variant(all_model_roles[r], variant_per_role[r]).parameters);
   sort_in_key_order(out, key_order_, declared_);
   return out;
 }
@@ -203,7 +212,7 @@ bool ModelRegistry::is_base_parameter(const std::string& name) const {
     return std::any_of(v.parameters.begin(), v.parameters.end(), [&](const ParameterDeclaration& p) { return p.name == name; });
   };
   if (std::any_of(material_.begin(), material_.end(), [&](const ParameterDeclaration& p) { return p.name == name; })) return true;
-  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+  for (ModelRole role : all_model_roles)
     if (declares(variant(role, base_variant(role)))) return true;
   return false;
 }
@@ -213,7 +222,7 @@ std::string ModelRegistry::declared_by(const std::string& name) const {
   auto add = [&](const std::string& owner) { owners += (owners.empty() ? "" : ", ") + owner; };
   for (const auto& p : material_)
     if (p.name == name) add("the contact law");
-  for (ModelRole role : {ModelRole::failure, ModelRole::weakening, ModelRole::fragments})
+  for (ModelRole role : all_model_roles)
     for (const VariantInfo& v : variants(role))
       for (const auto& p : v.parameters)
         if (p.name == name) add(std::string(role_name(role)) + " " + v.name);
@@ -238,6 +247,11 @@ std::unique_ptr<FragmentModel> ModelRegistry::make_fragment_model(const std::str
 
 std::unique_ptr<FailureLaw> ModelRegistry::make_failure_law(const std::string& name, const ParameterSet& parameters) const {
   const auto& entry = find_entry(failure_laws_, "failure", name);
+  return entry.factory(resolve_parameters(entry.info, parameters));
+}
+
+std::unique_ptr<Instrument> ModelRegistry::make_instrument(const std::string& name, const ParameterSet& parameters) const {
+  const auto& entry = find_entry(instruments_, "instrument", name);
   return entry.factory(resolve_parameters(entry.info, parameters));
 }
 
@@ -298,6 +312,18 @@ ModelRegistry make_builtin_registry() {
        {{"next_sieve_share", "f", {"f"}, "", 1.0, {0.0, 1.0, true, true}, 0.0, 1.0,
          "share of a fractured particle's volume on the next smaller sieve (1: the base model)"}}},
       [](const ParameterSet& p) -> std::unique_ptr<FragmentModel> { return std::make_unique<SplitFragments>(p.at("next_sieve_share")); });
+  // The instrument: a model of the test, applied to the measured record, never simulated.
+  registry.add_instrument({AsRecorded::registry_name, "the record is the specimen's compression once the stated machine compliance is off", {}},
+                          [](const ParameterSet&) -> std::unique_ptr<Instrument> { return std::make_unique<AsRecorded>(); });
+  const PhysicalRange any_finite{-HUGE_VAL, HUGE_VAL, false, false};
+  registry.add_instrument(
+      {MiscalibratedInstrument::registry_name, "the stated machine compliance off by dC and the record's zero by a seating offset s",
+       {{"compliance_error_mm_per_kN", "dC", {"dC"}, "mm/kN", 0.0, any_finite, -0.1, 0.1,
+         "error of the stated machine compliance: the record reads dC P more (0: the base model)"},
+        {"seating_offset_mm", "s", {"s"}, "mm", 0.0, any_finite, -2.0, 2.0, "offset of the record's zero: it reads s more (0: the base model)"}}},
+      [](const ParameterSet& p) -> std::unique_ptr<Instrument> {
+        return std::make_unique<MiscalibratedInstrument>(p.at("compliance_error_mm_per_kN"), p.at("seating_offset_mm"));
+      });
   return registry;
 }
 

@@ -12,14 +12,16 @@
 
 #include "core/failure_law.hpp"
 #include "core/fragment_model.hpp"
+#include "core/instrument.hpp"
 #include "core/parameter_declaration.hpp"
 #include "core/parameter_set.hpp"
 #include "core/weakening.hpp"
 
 namespace ugm {
 
-enum class ModelRole { failure, weakening, fragments };
-const char* role_name(ModelRole role);  // "failure", "weakening", "fragments"
+enum class ModelRole { failure, weakening, fragments, instrument };
+inline constexpr ModelRole all_model_roles[] = {ModelRole::failure, ModelRole::weakening, ModelRole::fragments, ModelRole::instrument};
+const char* role_name(ModelRole role);  // "failure", "weakening", "fragments", "instrument"
 
 struct VariantInfo {
   std::string name;
@@ -34,6 +36,7 @@ class ModelRegistry {
   using WeakeningFactory = std::function<std::unique_ptr<Weakening>(const ParameterSet&)>;
   using FragmentFactory = std::function<std::unique_ptr<FragmentModel>(const ParameterSet&)>;
   using FailureFactory = std::function<std::unique_ptr<FailureLaw>(const ParameterSet&)>;
+  using InstrumentFactory = std::function<std::unique_ptr<Instrument>(const ParameterSet&)>;
 
   // The contact law's parameters (elasticity, friction), whatever the variants.
   void set_material_parameters(std::vector<ParameterDeclaration> parameters);
@@ -45,19 +48,21 @@ class ModelRegistry {
   void add_weakening(VariantInfo info, WeakeningFactory factory);
   void add_fragment_model(VariantInfo info, FragmentFactory factory);
   void add_failure_law(VariantInfo info, FailureFactory factory);
+  void add_instrument(VariantInfo info, InstrumentFactory factory);
 
   std::vector<VariantInfo> weakenings() const;
   std::vector<VariantInfo> fragment_models() const;
   std::vector<VariantInfo> failure_laws() const;
+  std::vector<VariantInfo> instruments() const;
   std::vector<VariantInfo> variants(ModelRole role) const;
   // Throws std::invalid_argument naming the role, the unknown variant and the known ones.
   const VariantInfo& variant(ModelRole role, const std::string& name) const;
   const std::string& base_variant(ModelRole role) const;
 
   const std::vector<ParameterDeclaration>& material_parameters() const { return material_; }
-  // The material's and the named variants' parameters, each once, in key order.
-  std::vector<ParameterDeclaration> parameters_of(const std::string& failure, const std::string& weakening,
-                                                  const std::string& fragments) const;
+  // The material's and the chosen variants' parameters (one variant per role, in the order of
+  // all_model_roles), each once, in key order.
+  std::vector<ParameterDeclaration> parameters_of(const std::vector<std::string>& variant_per_role) const;
   // Every parameter that the material or any variant declares, each once, in key order.
   std::vector<ParameterDeclaration> all_parameters() const;
   // By name or alias; nullptr when nothing declares it.
@@ -74,6 +79,7 @@ class ModelRegistry {
   std::unique_ptr<Weakening> make_weakening(const std::string& name, const ParameterSet& parameters) const;
   std::unique_ptr<FragmentModel> make_fragment_model(const std::string& name, const ParameterSet& parameters) const;
   std::unique_ptr<FailureLaw> make_failure_law(const std::string& name, const ParameterSet& parameters) const;
+  std::unique_ptr<Instrument> make_instrument(const std::string& name, const ParameterSet& parameters) const;
 
  private:
   template <class Factory>
@@ -85,6 +91,7 @@ class ModelRegistry {
   std::vector<Entry<WeakeningFactory>> weakenings_;
   std::vector<Entry<FragmentFactory>> fragment_models_;
   std::vector<Entry<FailureFactory>> failure_laws_;
+  std::vector<Entry<InstrumentFactory>> instruments_;
   std::vector<ParameterDeclaration> material_;
   std::vector<std::string> key_order_;
   std::vector<ParameterDeclaration> declared_;  // every parameter once, in the order first declared

@@ -44,7 +44,7 @@ std::string simulation_key(const Experiment& e, const ModelParameters& parameter
       {"preload_kN", e.preload_kN},
       {"pmax_kN", e.pmax_kN},
       {"sieves_mm", e.sieves_mm},
-      {"parameters", parameters.canonical().to_json()},
+      {"parameters", parameters.for_simulation().to_json()},
       {"strength_seed", options.strength_seed},
       {"speed_mm_per_s", options.speed_mm_per_s ? nlohmann::ordered_json(*options.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", options.time_step_safety},
