@@ -4,7 +4,7 @@ set output 'validation_single_20kN_single_20kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN, held out: curve error max -19.9 % (rms 11.3 %), 100 % inside the band; Bg simulated 0.43 % [0.20, 1.22], measured 0.81 %' noenhanced font 'Sans,9'
+set title 'single_20kN, held out: curve error max 11.3 % (rms 7.9 %), 100 % inside the band; Bg simulated 0.20 % [0.00, 0.41], measured 0.27 %' noenhanced font 'Sans,9'
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top
