@@ -44,6 +44,7 @@ add_custom_target(ugmcalib_version_stamp ALL
 enable_testing()
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(calib)
 add_subdirectory(apps)
 add_subdirectory(tests)

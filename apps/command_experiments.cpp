@@ -15,8 +15,8 @@
 #include "apps/gnuplot_figure.hpp"
 #include "calib/curve_scatter.hpp"
 #include "calib/measured_band.hpp"
-#include "core/experiment.hpp"
-#include "core/input_file.hpp"
+#include "io/experiment.hpp"
+#include "io/input_file.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {

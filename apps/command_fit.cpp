@@ -19,10 +19,10 @@
 #include "calib/measured_band.hpp"
 #include "calib/paper_procedure.hpp"
 #include "calib/run_database.hpp"
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/model_registry.hpp"
 #include "core/number_text.hpp"
-#include "core/safe_file_stem.hpp"
+#include "io/safe_file_stem.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {

@@ -13,8 +13,8 @@
 #include "apps/experiment_loading.hpp"
 #include "apps/model_options.hpp"
 #include "core/packing_descriptors.hpp"
-#include "core/packing_store.hpp"
-#include "core/simulation.hpp"
+#include "io/packing_store.hpp"
+#include "io/simulation.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {

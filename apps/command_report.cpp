@@ -16,9 +16,9 @@
 #include "apps/gnuplot_figure.hpp"
 #include "apps/run_outputs.hpp"
 #include "calib/paper_findings.hpp"
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/build_version.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {

@@ -26,7 +26,7 @@
 #include "calib/run_database.hpp"
 #include "calib/seed_scatter.hpp"
 #include "calib/validation.hpp"
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/build_version.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
@@ -347,7 +347,7 @@ void run(const ReproductionOptions& o) {
 
   nlohmann::ordered_json j;
   j["params"] = o.params;
-  j["parameters"] = parameters.to_json();
+  j["parameters"] = parameters_json(parameters);
   j["fitted_experiment"] = fitted_id;
   nlohmann::ordered_json findings = nlohmann::ordered_json::array();
   for (const Row& r : rows) findings.push_back({{"paper", r.statement}, {"measured", r.measured}, {"holds", r.holds}});

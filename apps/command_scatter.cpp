@@ -15,9 +15,9 @@
 #include "apps/gnuplot_figure.hpp"
 #include "calib/run_database.hpp"
 #include "calib/seed_scatter.hpp"
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/build_version.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 
 namespace ugm::apps {

@@ -17,10 +17,10 @@
 #include "apps/run_outputs.hpp"
 #include "calib/calibration.hpp"
 #include "calib/recorded_simulation.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
-#include "core/vtk_snapshot.hpp"
+#include "io/vtk_snapshot.hpp"
 
 namespace ugm::apps {
 

@@ -19,10 +19,10 @@
 #include "apps/gnuplot_figure.hpp"
 #include "calib/run_database.hpp"
 #include "calib/validation.hpp"
-#include "core/atomic_file.hpp"
-#include "core/safe_file_stem.hpp"
+#include "io/atomic_file.hpp"
+#include "io/safe_file_stem.hpp"
 #include "core/build_version.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
 
@@ -145,7 +145,7 @@ void run(const ValidateOptions& o) {
 
   nlohmann::ordered_json out;
   out["params"] = o.params;
-  out["parameters"] = parameters.to_json();
+  out["parameters"] = parameters_json(parameters);
   out["propagated"] = spec.propagate ? nlohmann::ordered_json(uncertainty.names) : nlohmann::ordered_json::array();
   out["experiments"] = rows;
   out["bg_ranking"] = {{"simulated", sim_order}, {"measured", meas_order}, {"matches", by_sim == by_meas}};

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 namespace ugm::apps {
 

@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "core/atomic_file.hpp"
-#include "core/safe_file_stem.hpp"
+#include "io/atomic_file.hpp"
+#include "io/safe_file_stem.hpp"
 
 namespace ugm::apps {
 

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <thread>
 
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/model_registry.hpp"
 #include "core/number_text.hpp"
 

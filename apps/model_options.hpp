@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 namespace CLI {
 class App;

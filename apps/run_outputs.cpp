@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "apps/gnuplot_figure.hpp"
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/units.hpp"
 
 namespace ugm::apps {

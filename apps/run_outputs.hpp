@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm::apps {
 

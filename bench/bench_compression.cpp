@@ -18,7 +18,7 @@
 #include "bench/machine_info.hpp"
 #include "core/build_version.hpp"
 #include "core/dem_system.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/seeded_random.hpp"
 #include "core/time_step.hpp"
 #include "core/weibull_failure.hpp"

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   ugm::ModelParameters truth;
   bool known_truth = false;
   if (data.raw.contains("provenance") && data.raw["provenance"].contains("generator")) {
-    truth = ugm::ModelParameters::from_json(data.raw["provenance"]["generator"]["parameters"], "provenance.generator.parameters");
+    truth = ugm::parameters_from_json(data.raw["provenance"]["generator"]["parameters"], "provenance.generator.parameters");
     known_truth = true;
   }
   // The database as the user named it; the default is a scratch file whose machine path means nothing elsewhere.

@@ -1,5 +1,5 @@
 # Calibration layer: measured data bands, synthetic laboratory, run database, objectives,
-# optimisation, scatter, diagnosis. It depends on core only (DEVELOPERS.md layout).
+# optimisation, scatter, diagnosis. It depends on io and core (DEVELOPERS.md layout).
 find_package(SQLite3 REQUIRED)
 find_package(NLopt REQUIRED)
 add_library(ugm_calib
@@ -17,4 +17,4 @@ add_library(ugm_calib
   seed_scatter.cpp
   curve_scatter.cpp
   paper_findings.cpp)
-target_link_libraries(ugm_calib PUBLIC ugm_core GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)
+target_link_libraries(ugm_calib PUBLIC ugm_io GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)

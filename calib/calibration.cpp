@@ -24,7 +24,7 @@
 #include "calib/recorded_simulation.hpp"
 #include "core/build_version.hpp"
 #include "core/number_text.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 
 namespace ugm {
@@ -249,7 +249,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
 
   std::vector<std::string> ids;
   for (const Experiment& e : experiments) ids.push_back(e.id);
-  nlohmann::ordered_json arguments = {{"experiment", fit_name}, {"fit", spec.fit}, {"start", spec.start.to_json()},
+  nlohmann::ordered_json arguments = {{"experiment", fit_name}, {"fit", spec.fit}, {"start", parameters_json(spec.start)},
                                       {"seeds", spec.seeds}, {"algorithm", spec.algorithm}, {"global", spec.global},
                                       {"max_evals", spec.max_evals}, {"objective", spec.objective.to_json()}};
   if (joint) arguments["experiments"] = ids;
@@ -537,7 +537,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   nlohmann::ordered_json bounds_json;
   for (std::size_t i = 0; i < n; ++i) bounds_json[spec.fit[i]] = {bounds[i].lower, bounds[i].upper};
   out["bounds"] = bounds_json;
-  out["start"] = spec.start.to_json();
+  out["start"] = parameters_json(spec.start);
   out["objective_definition"] = spec.objective.to_json();
   if (joint)
     out["by_experiment"] = by_experiment;
@@ -603,7 +603,7 @@ ModelParameters parameters_from_fit_file(const std::filesystem::path& file) {
   }
   ModelParameters p;
   try {
-    p = ModelParameters::from_json(flat, file.string() + ": field 'parameters'");
+    p = parameters_from_json(flat, file.string() + ": field 'parameters'");
     p.validate();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();

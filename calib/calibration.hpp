@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/objective.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm {
 

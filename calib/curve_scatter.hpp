@@ -13,7 +13,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 namespace ugm {
 

@@ -4,7 +4,7 @@
 // experiment as loaded. Applied where measured data meet the model: the fit's targets, validation,
 // the scatter study.
 
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 #include "core/model_parameters.hpp"
 
 namespace ugm {

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 namespace ugm {
 

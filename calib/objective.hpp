@@ -14,8 +14,8 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "core/experiment.hpp"
-#include "core/simulation.hpp"
+#include "io/experiment.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm {
 

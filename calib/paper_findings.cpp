@@ -13,7 +13,7 @@
 
 #include "core/fragment_model.hpp"
 #include "core/model_registry.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/sieve_analysis.hpp"
 #include "core/units.hpp"
 

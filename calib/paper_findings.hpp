@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "calib/calibration.hpp"
-#include "core/experiment.hpp"
-#include "core/simulation.hpp"
+#include "io/experiment.hpp"
+#include "io/simulation.hpp"
 #include "core/specimen.hpp"
 
 namespace ugm {

@@ -1,6 +1,6 @@
 #include "calib/run_database.hpp"
 
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 
 #include <chrono>
 #include <random>
@@ -13,8 +13,8 @@
 #include <cstdlib>
 
 #include "core/build_version.hpp"
-#include "core/content_hash.hpp"
-#include "core/packing_store.hpp"
+#include "io/content_hash.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/units.hpp"
 
@@ -253,7 +253,7 @@ std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& 
                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, " + slots;
   for (int k = 0; k < 8; ++k) sql += "?" + std::to_string(next + k) + ", ";
   Statement s = db_.prepare(sql + "'running', " + now_sql + ")");
-  s.bind(1, key).bind(2, e.id).bind(3, sha256_of_files(files)).bind(4, p.weakening).bind(5, p.fragments).bind(6, p.to_json().dump());
+  s.bind(1, key).bind(2, e.id).bind(3, sha256_of_files(files)).bind(4, p.weakening).bind(5, p.fragments).bind(6, parameters_json(p).dump());
   for (std::size_t k = 0; k < columns.size(); ++k) s.bind(7 + static_cast<int>(k), p.value(columns[k]));
   s.bind(next, static_cast<std::int64_t>(o.packing_seed)).bind(next + 1, static_cast<std::int64_t>(o.strength_seed));
   s.bind(next + 2, options.dump()).bind(next + 3, std::string(physics_version)).bind(next + 4, std::string(build_version()));
@@ -331,7 +331,7 @@ RunResult RunDatabase::load_result(std::int64_t id) {
   const nlohmann::json options = nlohmann::json::parse(row.text(6));
   RunResult r;
   r.experiment_id = row.text(2);
-  r.parameters = ModelParameters::from_json(nlohmann::json::parse(row.text(3)), "run " + std::to_string(id) + " parameters");
+  r.parameters = parameters_from_json(nlohmann::json::parse(row.text(3)), "run " + std::to_string(id) + " parameters");
   r.options.packing_seed = static_cast<std::uint64_t>(row.integer(4));
   r.options.strength_seed = static_cast<std::uint64_t>(row.integer(5));
   if (options["speed_mm_per_s"].is_number()) r.options.speed_mm_per_s = options["speed_mm_per_s"].get<double>();

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/sqlite_handle.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm {
 

@@ -13,7 +13,7 @@
 #include "calib/instrument_reading.hpp"
 #include "calib/measured_band.hpp"
 #include "core/packing_descriptors.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
@@ -201,7 +201,7 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
     row["bg_range_ratio_first_to_this"] = r > 0 ? nlohmann::ordered_json(r0 / r) : nlohmann::ordered_json(nullptr);
   }
   out.json = {{"experiment", experiment.id},
-              {"parameters", parameters.to_json()},
+              {"parameters", parameters_json(parameters)},
               {"seeds", spec.seeds},
               {"vary", spec.vary},
               {"seed_pairs", nlohmann::ordered_json::array()},

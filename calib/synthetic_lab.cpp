@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "core/build_version.hpp"
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/number_text.hpp"
 #include "core/seeded_random.hpp"
@@ -258,7 +258,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
                              // packing generator does not regenerate bit for bit
                              {"physics_version", physics_version},
                              {"packing_version", generator_version_of(spec.run.preparation)},
-                             {"parameters", spec.parameters.to_json()},
+                             {"parameters", parameters_json(spec.parameters)},
                              {"run", run_json},
                              {"lab", lab.to_json()},
                              {"repetitions", generator_reps}}}};
@@ -291,7 +291,7 @@ SynthSpec synth_spec_from_provenance(const Experiment& dataset) {
     throw std::invalid_argument(where + ".format_version': value " + (g.contains("format_version") ? g["format_version"].dump() : "missing") +
                                 "; expected " + std::to_string(synth_format_version));
   SynthSpec spec;
-  spec.parameters = ModelParameters::from_json(g.value("parameters", nlohmann::json()), where + ".parameters'");
+  spec.parameters = parameters_from_json(g.value("parameters", nlohmann::json()), where + ".parameters'");
   spec.lab = LabModel::from_json(g.value("lab", nlohmann::json()), where + ".lab'");
   const nlohmann::json run = g.value("run", nlohmann::json::object());
   if (run.contains("time_step_safety")) spec.run.time_step_safety = run["time_step_safety"].get<double>();

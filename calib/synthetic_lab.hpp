@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm {
 

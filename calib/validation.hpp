@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/calibration.hpp"
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 namespace ugm {
 

@@ -1,4 +1,4 @@
-#include "core/compression_test.hpp"
+#include "core/loading_protocol.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "core/fragment_model.hpp"
 #include "core/instrument.hpp"
 #include "core/parameter_declaration.hpp"
@@ -53,13 +51,8 @@ class ModelParameters {
   // The variant chosen for a role.
   const std::string& variant_of(ModelRole role) const;
   std::string& variant_of(ModelRole role);
-  // Canonical form: the base model's parameters in key order always (the keys of every recorded run
-  // depend on it), a variant's own parameters only where they differ from their defaults, then the
-  // variants (failure and instrument only when not the base one) and breakage only when false.
-  nlohmann::ordered_json to_json() const;
-  // The inverse of to_json; keys absent keep their defaults, unknown keys and wrong types are
-  // refused with a message naming `where`, the key and the value. Not validated: call validate().
-  static ModelParameters from_json(const nlohmann::json& j, const std::string& where);
+  // The values given (by name); the rest are defaults. JSON: io/model_parameters_json.hpp.
+  const ParameterSet& given() const { return set_; }
 
  private:
   ParameterSet set_;  // only the values given; the rest are defaults

@@ -1,4 +1,4 @@
-#include "core/content_hash.hpp"
+#include "io/content_hash.hpp"
 
 #include <openssl/evp.h>
 

@@ -1,4 +1,4 @@
-#include "core/curve_csv.hpp"
+#include "io/curve_csv.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "core/input_file.hpp"
+#include "io/input_file.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 

@@ -1,4 +1,4 @@
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/curve_csv.hpp"
-#include "core/input_file.hpp"
+#include "io/curve_csv.hpp"
+#include "io/input_file.hpp"
 #include "core/number_distribution.hpp"
-#include "core/safe_file_stem.hpp"
+#include "io/safe_file_stem.hpp"
 #include "core/volume_gradation.hpp"
 #include "core/sieve_analysis.hpp"
 #include "core/number_text.hpp"

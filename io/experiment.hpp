@@ -97,7 +97,7 @@ std::filesystem::path find_experiment_folder(const std::string& id_or_path, cons
 // ranges of each field it checks: passing percentages do not decrease; sieve mass arrays have one
 // entry per sieve and sum (with the pan) to the repetition's specimen mass within 1 %; the
 // displacement kind is "piston" or "compression"; curve files stay inside the experiment's folder.
-// Also: the id is a safe file stem (core/safe_file_stem.hpp); every number within the bounds
+// Also: the id is a safe file stem (io/safe_file_stem.hpp); every number within the bounds
 // above; the mass fits the mould at min_specimen_porosity; the DEM has at most max_dem_particles;
 // the gradation is a valid sieve table whatever the DEM representation; the head fits the mould;
 // repetition ids and curve files are not repeated; only regular files are opened.

@@ -1,4 +1,4 @@
-#include "core/packing_store.hpp"
+#include "io/packing_store.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/atomic_file.hpp"
-#include "core/content_hash.hpp"
+#include "io/atomic_file.hpp"
+#include "io/content_hash.hpp"
 
 namespace ugm {
 

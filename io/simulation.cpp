@@ -1,4 +1,4 @@
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 #include <omp.h>
 
@@ -9,8 +9,8 @@
 #include "core/fragment_model.hpp"
 #include "core/model_registry.hpp"
 #include "core/number_text.hpp"
-#include "core/content_hash.hpp"
-#include "core/packing_store.hpp"
+#include "io/content_hash.hpp"
+#include "io/packing_store.hpp"
 #include "core/physics_version.hpp"
 #include "core/porosity.hpp"
 #include "core/seeded_random.hpp"
@@ -44,7 +44,7 @@ std::string simulation_key(const Experiment& e, const ModelParameters& parameter
       {"preload_kN", e.preload_kN},
       {"pmax_kN", e.pmax_kN},
       {"sieves_mm", e.sieves_mm},
-      {"parameters", parameters.for_simulation().to_json()},
+      {"parameters", parameters_json(parameters.for_simulation())},
       {"strength_seed", options.strength_seed},
       {"speed_mm_per_s", options.speed_mm_per_s ? nlohmann::ordered_json(*options.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", options.time_step_safety},
@@ -164,7 +164,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
 nlohmann::ordered_json RunResult::summary_json() const {
   nlohmann::ordered_json j;
   j["experiment"] = experiment_id;
-  j["parameters"] = parameters.to_json();
+  j["parameters"] = parameters_json(parameters);
   j["packing_seed"] = options.packing_seed;
   j["strength_seed"] = options.strength_seed;
   j["n_particles"] = n_particles;

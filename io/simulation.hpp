@@ -10,8 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/compression_test.hpp"
-#include "core/experiment.hpp"
+#include "core/loading_protocol.hpp"
+#include "io/experiment.hpp"
+#include "io/model_parameters_json.hpp"
 #include "core/model_parameters.hpp"
 #include "core/parameter_set.hpp"
 #include "core/specimen.hpp"

@@ -1,11 +1,11 @@
-#include "core/vtk_snapshot.hpp"
+#include "io/vtk_snapshot.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace ugm {
 

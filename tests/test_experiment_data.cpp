@@ -9,7 +9,7 @@
 
 #include "calib/measured_band.hpp"
 #include "calib/objective.hpp"
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 #include "tests/test_paths.hpp"
 

@@ -8,7 +8,7 @@
 #include "calib/instrument_reading.hpp"
 #include "calib/synthetic_lab.hpp"
 #include "core/model_registry.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "tests/test_paths.hpp"
 
 TEST_CASE("a miscalibrated instrument records u + dC P + s and reads it back; as recorded is the identity", "[instrument][variants]") {
@@ -32,9 +32,9 @@ TEST_CASE("the instrument never enters a simulation key; its parameters are refu
   off.set("s", 0.5);
   CHECK_NOTHROW(off.validate());
   CHECK(ugm::simulation_key(experiment, off, options) == ugm::simulation_key(experiment, base, options));
-  CHECK(off.to_json()["instrument"] == "miscalibrated");
-  CHECK(off.to_json()["seating_offset_mm"] == 0.5);
-  CHECK(base.to_json().dump().find("instrument") == std::string::npos);
+  CHECK(parameters_json(off)["instrument"] == "miscalibrated");
+  CHECK(parameters_json(off)["seating_offset_mm"] == 0.5);
+  CHECK(parameters_json(base).dump().find("instrument") == std::string::npos);
 
   ugm::ModelParameters stray;
   stray.set("s", 0.5);

@@ -10,7 +10,7 @@
 #include <numeric>
 
 #include "calib/paper_findings.hpp"
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 
 #include "tests/test_paths.hpp"
 

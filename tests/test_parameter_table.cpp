@@ -38,13 +38,13 @@ TEST_CASE("every declared parameter is consistent: default and search bounds phy
 TEST_CASE("the base model's parameters serialise as they always did, so recorded runs keep their keys", "[registry][parameters]") {
   const ugm::ModelParameters base;
   // Written out once, by hand: the key of every run recorded before the table existed hashes this.
-  CHECK(base.to_json().dump() ==
+  CHECK(parameters_json(base).dump() ==
         R"({"E_GPa":45.0,"sigma_w_MPa":300.0,"cw":0.3,"m":3.87,"mu":0.7,"mu_wall":0.7,"nu":0.15,)"
         R"("weakening":"stiffness-reduction","fragments":"next-smaller-sieve"})");
   ugm::ModelParameters stage1 = base;
   stage1.breakage = false;
-  CHECK(stage1.to_json().dump().find(R"("breakage":false)") != std::string::npos);
-  CHECK(base.canonical().to_json() == base.to_json());
+  CHECK(parameters_json(stage1).dump().find(R"("breakage":false)") != std::string::npos);
+  CHECK(parameters_json(base.canonical()) == parameters_json(base));
 
   // The table's defaults are the paper's Table 3.
   CHECK(base.value("E_GPa") == 45.0);
@@ -70,11 +70,11 @@ TEST_CASE("parameters are set and read by name or alias, and refused by name", "
   p.set("nu", 0.2);
   CHECK_NOTHROW(p.validate());
 
-  const ugm::ModelParameters back = ugm::ModelParameters::from_json(p.to_json(), "test");
-  CHECK(back.to_json() == p.to_json());
-  CHECK_THROWS_WITH(ugm::ModelParameters::from_json(nlohmann::json{{"E", 50.0}}, "file.json"),
+  const ugm::ModelParameters back = ugm::parameters_from_json(parameters_json(p), "test");
+  CHECK(parameters_json(back) == parameters_json(p));
+  CHECK_THROWS_WITH(ugm::parameters_from_json(nlohmann::json{{"E", 50.0}}, "file.json"),
                     Catch::Contains("file.json") && Catch::Contains("unknown model parameter 'E'"));
-  CHECK_THROWS_WITH(ugm::ModelParameters::from_json(nlohmann::json{{"cw", "high"}}, "file.json"), Catch::Contains("file.json.cw"));
+  CHECK_THROWS_WITH(ugm::parameters_from_json(nlohmann::json{{"cw", "high"}}, "file.json"), Catch::Contains("file.json.cw"));
 
   ugm::ModelParameters unknown_variant;
   unknown_variant.weakening = "size-dependent-typo";

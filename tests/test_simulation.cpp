@@ -8,10 +8,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/compression_test.hpp"
-#include "core/packing_store.hpp"
+#include "core/loading_protocol.hpp"
+#include "io/packing_store.hpp"
 #include "core/porosity.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/time_step.hpp"
 
 namespace fs = std::filesystem;

@@ -9,10 +9,10 @@
 
 #include "calib/curve_scatter.hpp"
 #include "calib/seed_scatter.hpp"
-#include "core/experiment.hpp"
+#include "io/experiment.hpp"
 #include "core/packing_descriptors.hpp"
-#include "core/packing_store.hpp"
-#include "core/simulation.hpp"
+#include "io/packing_store.hpp"
+#include "io/simulation.hpp"
 #include "core/specimen.hpp"
 #include "core/strike_off.hpp"
 

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 
 TEST_CASE("halving the time step moves the 4-seed mean single_20kN compression less than the seed scatter",
           "[simulation][convergence][slow]") {

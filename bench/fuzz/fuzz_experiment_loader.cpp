@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/curve_csv.hpp"
-#include "core/experiment.hpp"
+#include "io/curve_csv.hpp"
+#include "io/experiment.hpp"
 
 namespace {
 
