@@ -9,7 +9,8 @@
 
 #include "core/model_registry.hpp"
 #include "core/repeated_weakening.hpp"
-#include "core/simulation.hpp"
+#include "tests/variant_checks.hpp"
+#include "io/simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,28 +52,17 @@ TEST_CASE("a sphere fractured k times lies k classes below its own on the sieves
 }
 
 TEST_CASE("repeated weakening on a crushing mini experiment: bit-identical and keyed as the base at n 1, more breaks and compression at n 3", "[weakening][variants][simulation]") {
-  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
-  ugm::RunOptions options;
-  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_repeated";
-  options.packing_seed = 2;
-  options.strength_seed = 5;
+  const ugm::test::MiniCrush mini = ugm::test::mini_crush("repeated", 2, 5);
   ugm::ModelParameters base;
   base.set("sigma_w_MPa", 200.0);
   ugm::ModelParameters at_base = base;
   at_base.weakening = "repeated";
-  CHECK(ugm::simulation_key(experiment, at_base, options) == ugm::simulation_key(experiment, base, options));
-  const ugm::RunResult a = ugm::simulate(experiment, base, options);
-  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
-  REQUIRE(a.compression.curve.size() == b.compression.curve.size());
-  bool identical = true;
-  for (std::size_t k = 0; k < a.compression.curve.size(); ++k)
-    identical = identical && a.compression.curve[k].force_N == b.compression.curve[k].force_N;
-  CHECK(identical);
+  const ugm::RunResult a = ugm::test::check_nests_base_model(mini, base, at_base);
   CHECK(a.fractures.size() == a.n_fractured);  // the base model: one fracture per particle
 
   ugm::ModelParameters thrice = at_base;
   thrice.set("n", 3.0);
-  const ugm::RunResult c = ugm::simulate(experiment, thrice, options);
+  const ugm::RunResult c = ugm::simulate(mini.experiment, thrice, mini.options);
   INFO("fractures: base " << a.fractures.size() << " events, n 3 " << c.fractures.size() << " events of " << c.n_fractured
                           << " particles; compression at Pmax " << a.compression.compression_at_peak_m << " / " << c.compression.compression_at_peak_m);
   CHECK(c.fractures.size() > c.n_fractured);  // some broke again

@@ -7,8 +7,9 @@
 #include <filesystem>
 
 #include "core/model_registry.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/size_dependent_weakening.hpp"
+#include "tests/variant_checks.hpp"
 
 namespace fs = std::filesystem;
 
@@ -45,40 +46,28 @@ TEST_CASE("size-dependent weakening in the model: beta needs the variant, beta 0
   variant.weakening = "size-dependent";
   CHECK_NOTHROW(variant.validate());
   CHECK(ugm::simulation_key(experiment, variant, options) == ugm::simulation_key(experiment, base, options));
-  CHECK(variant.to_json().dump().find("beta") == std::string::npos);  // at its default it is not written
+  CHECK(parameters_json(variant).dump().find("beta") == std::string::npos);  // at its default it is not written
   variant.set("beta", -0.5);
   CHECK(ugm::simulation_key(experiment, variant, options) != ugm::simulation_key(experiment, base, options));
-  CHECK(variant.to_json()["beta"] == -0.5);
-  const ugm::ModelParameters back = ugm::ModelParameters::from_json(variant.to_json(), "test");
+  CHECK(parameters_json(variant)["beta"] == -0.5);
+  const ugm::ModelParameters back = ugm::parameters_from_json(parameters_json(variant), "test");
   CHECK(back.weakening == "size-dependent");
   CHECK(back.value("beta") == -0.5);
 }
 
 TEST_CASE("size-dependent weakening on a crushing mini experiment: bit-identical at beta 0, stiffer with beta < 0", "[weakening][variants][simulation]") {
-  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
-  ugm::RunOptions options;
-  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_size_dependent";
-  options.packing_seed = 2;
-  options.strength_seed = 3;
+  const ugm::test::MiniCrush mini = ugm::test::mini_crush("size_dependent", 2, 3);
   ugm::ModelParameters base;
   base.set("sigma_w_MPa", 150.0);  // many fractures among the 10 mm spheres
   ugm::ModelParameters at_base = base;
   at_base.weakening = "size-dependent";
-  const ugm::RunResult a = ugm::simulate(experiment, base, options);
-  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
+  const ugm::RunResult a = ugm::test::check_nests_base_model(mini, base, at_base);
   REQUIRE(a.n_fractured > 5);
-  REQUIRE(a.compression.curve.size() == b.compression.curve.size());
-  bool identical = true;
-  for (std::size_t k = 0; k < a.compression.curve.size(); ++k)
-    identical = identical && a.compression.curve[k].force_N == b.compression.curve[k].force_N &&
-                a.compression.curve[k].compression_m == b.compression.curve[k].compression_m;
-  CHECK(identical);
-  CHECK(a.bg_percent == b.bg_percent);
 
   // (10 mm / 13 mm)^-3 = 2.2: the fractured 10 mm spheres keep 0.66 of E instead of 0.3.
   ugm::ModelParameters stiffer = at_base;
   stiffer.set("beta", -3.0);
-  const ugm::RunResult c = ugm::simulate(experiment, stiffer, options);
+  const ugm::RunResult c = ugm::simulate(mini.experiment, stiffer, mini.options);
   INFO("compression at Pmax: base " << a.compression.compression_at_peak_m << " m, beta -3 " << c.compression.compression_at_peak_m << " m");
   CHECK(c.compression.compression_at_peak_m < a.compression.compression_at_peak_m);
 }

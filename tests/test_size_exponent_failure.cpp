@@ -7,8 +7,9 @@
 #include <filesystem>
 
 #include "core/model_registry.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/size_exponent_failure.hpp"
+#include "tests/variant_checks.hpp"
 
 namespace fs = std::filesystem;
 
@@ -35,24 +36,14 @@ TEST_CASE("size-exponent failure: the base law at alpha 3, the size effect R0^(-
 }
 
 TEST_CASE("size-exponent failure on a crushing mini experiment: bit-identical and keyed as the base at alpha 3, more fractures below", "[failure][variants][simulation]") {
-  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
-  ugm::RunOptions options;
-  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_size_exponent";
-  options.packing_seed = 2;
-  options.strength_seed = 3;
+  const ugm::test::MiniCrush mini = ugm::test::mini_crush("size_exponent", 2, 3);
+  const ugm::Experiment& experiment = mini.experiment;
+  const ugm::RunOptions& options = mini.options;
   ugm::ModelParameters base;
   base.set("sigma_w_MPa", 250.0);
   ugm::ModelParameters at_base = base;
   at_base.failure = "size-exponent";
-  CHECK(ugm::simulation_key(experiment, at_base, options) == ugm::simulation_key(experiment, base, options));
-  const ugm::RunResult a = ugm::simulate(experiment, base, options);
-  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
-  REQUIRE(a.compression.curve.size() == b.compression.curve.size());
-  bool identical = true;
-  for (std::size_t k = 0; k < a.compression.curve.size(); ++k)
-    identical = identical && a.compression.curve[k].force_N == b.compression.curve[k].force_N;
-  CHECK(identical);
-  CHECK(a.n_fractured == b.n_fractured);
+  const ugm::RunResult a = ugm::test::check_nests_base_model(mini, base, at_base);
 
   // The 10 mm spheres meet at R0 = 2.5 mm, below the 6.25 mm reference: at alpha 1.5 their median
   // strength is about 30 % below the base law's.

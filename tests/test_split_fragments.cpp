@@ -9,8 +9,9 @@
 #include <numeric>
 
 #include "core/model_registry.hpp"
-#include "core/simulation.hpp"
+#include "io/simulation.hpp"
 #include "core/split_fragments.hpp"
+#include "tests/variant_checks.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,26 +43,17 @@ TEST_CASE("split fragments: f to the next sieve, the rest halving below, the vol
 }
 
 TEST_CASE("split fragments on a crushing mini experiment: the base at f 1, fines below it, the same curve and Bg", "[fragments][variants][simulation]") {
-  const ugm::Experiment experiment = ugm::load_experiment((fs::path(UGM_TEST_SOURCE_DIR) / "experiments" / "mini_crush").string());
-  ugm::RunOptions options;
-  options.cache_dir = fs::temp_directory_path() / "ugm_test_cache_split_fragments";
-  options.packing_seed = 2;
-  options.strength_seed = 3;
+  const ugm::test::MiniCrush mini = ugm::test::mini_crush("split_fragments", 2, 3);
   ugm::ModelParameters base;
   base.set("sigma_w_MPa", 200.0);
   ugm::ModelParameters at_base = base;
   at_base.fragments = "split";
-  CHECK(ugm::simulation_key(experiment, at_base, options) == ugm::simulation_key(experiment, base, options));
+  const ugm::RunResult a = ugm::test::check_nests_base_model(mini, base, at_base);
   ugm::ModelParameters split = at_base;
   split.set("f", 0.4);
-  CHECK(ugm::simulation_key(experiment, split, options) != ugm::simulation_key(experiment, base, options));
-
-  const ugm::RunResult a = ugm::simulate(experiment, base, options);
-  const ugm::RunResult b = ugm::simulate(experiment, at_base, options);
-  const ugm::RunResult c = ugm::simulate(experiment, split, options);
+  CHECK(ugm::simulation_key(mini.experiment, split, mini.options) != ugm::simulation_key(mini.experiment, base, mini.options));
+  const ugm::RunResult c = ugm::simulate(mini.experiment, split, mini.options);
   REQUIRE(a.n_fractured > 0);
-  CHECK(b.retained_after_percent == a.retained_after_percent);
-  CHECK(b.bg_percent == a.bg_percent);
   CHECK(c.compression.curve.size() == a.compression.curve.size());
   CHECK(c.compression.peak_force_N == a.compression.peak_force_N);
   CHECK(c.n_fractured == a.n_fractured);
