@@ -77,7 +77,7 @@ double recorded(const nlohmann::json& parameters, const ParameterDeclaration& d)
 void print_rows(const std::vector<RunRow>& rows) {
   const std::vector<ParameterDeclaration> listed = listed_parameters();
   std::printf("%6s %-14s %-11s %-20s", "id", "experiment", "status", "started (UTC)");
-  for (const auto& d : listed) std::printf(" %8s", d.name.substr(0, 8).c_str());
+  for (const auto& d : listed) std::printf(" %8s", d.symbol.substr(0, 8).c_str());
   std::printf(" %6s %6s %8s %8s %9s %8s\n", "pseed", "sseed", "Bg %", "peak kN", "u@peak mm", "wall s");
   for (const RunRow& r : rows) {
     std::printf("%6lld %-14s %-11s %-20s", static_cast<long long>(r.id), r.experiment_id.c_str(), r.status.c_str(),
