@@ -282,6 +282,8 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--failure", o->failure, "contact failure variant (default: the --params file's, else the base model's)");
   cmd->add_option("--weakening", o->weakening, "weakening variant (its own parameters can then be fitted, --fit NAME)");
   cmd->add_option("--fragments", o->fragments, "fragment variant of the sieve analysis");
+  cmd->add_flag("--sieves", o->spec.objective.use_sieves,
+                "one residual per size class beside Bg: the change of its retained share (where fragments went, which Bg cannot see)");
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs averaged per parameter point (common random numbers)")->capture_default_str();
   cmd->add_option("--algorithm", o->spec.algorithm, "local search: bobyqa, sbplx, cobyla, neldermead")->capture_default_str();
   cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");

@@ -20,7 +20,7 @@ double mean_of(const std::vector<double>& v) { return gsl_stats_mean(v.data(), 1
 }  // namespace
 
 nlohmann::ordered_json ObjectiveSpec::to_json() const {
-  return {{"curve", use_curve},
+  nlohmann::ordered_json j = {{"curve", use_curve},
           {"bg", use_bg},
           {"level_fractions", level_fractions},
           {"max_level_kN", max_level_kN ? nlohmann::ordered_json(*max_level_kN) : nlohmann::ordered_json(nullptr)},
@@ -28,7 +28,37 @@ nlohmann::ordered_json ObjectiveSpec::to_json() const {
           {"compression_floor_relative", compression_floor_relative},
           {"bg_floor_percent", bg_floor_percent},
           {"bg_floor_relative", bg_floor_relative}};
+  // Written only when used, so the objective of every earlier fit reads as it did.
+  if (use_sieves) j["sieves"] = {{"floor_percent", sieve_floor_percent}, {"floor_relative", sieve_floor_relative}};
+  return j;
 }
+
+namespace {
+// A repetition's change of each class's retained share, pan first, in percent of what it weighed
+// before; empty without both sieve analyses.
+std::vector<double> measured_sieve_change_percent(const Repetition& r) {
+  if (r.sieve_before_g.empty() || r.sieve_after_g.empty()) return {};
+  std::vector<double> before{r.pan_before_g}, after{r.pan_after_g};
+  before.insert(before.end(), r.sieve_before_g.begin(), r.sieve_before_g.end());
+  after.insert(after.end(), r.sieve_after_g.begin(), r.sieve_after_g.end());
+  double total_before = 0.0, total_after = 0.0;
+  for (double g : before) total_before += g;
+  for (double g : after) total_after += g;
+  std::vector<double> change;
+  for (std::size_t c = 0; c < before.size(); ++c) change.push_back(100.0 * (after[c] / total_after - before[c] / total_before));
+  return change;
+}
+
+std::vector<double> simulated_sieve_change_percent(const RunResult& run) {
+  std::vector<double> change;
+  for (std::size_t c = 0; c < run.retained_after_percent.size(); ++c) change.push_back(run.retained_after_percent[c] - run.retained_before_percent[c]);
+  return change;
+}
+
+std::string class_name(const std::vector<double>& sieves_mm, std::size_t c) {
+  return c == 0 ? std::string("sieve pan") : "sieve " + number_text(sieves_mm.at(c - 1)) + " mm";
+}
+}  // namespace
 
 nlohmann::ordered_json MeasuredTargets::to_json() const {
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -40,13 +70,28 @@ nlohmann::ordered_json MeasuredTargets::to_json() const {
                       {"residual_scale_mm", units::m_to_mm(compression_scale_m[l])}});
   for (std::size_t l = 0; l < levels.size() && l < compression_seed_sd_m.size(); ++l)
     levels[l]["seed_sd_at_start_mm"] = units::m_to_mm(compression_seed_sd_m[l]);
-  return {{"curve_repetitions", curve_repetitions}, {"levels", levels},  {"bg_repetitions", bg_repetitions},
+  nlohmann::ordered_json j = {{"curve_repetitions", curve_repetitions}, {"levels", levels},  {"bg_repetitions", bg_repetitions},
           {"bg_mean_percent", bg_mean_percent},     {"bg_measured_sd_percent", bg_measured_sd_percent},
           {"bg_sd_used_percent", bg_sd_percent},    {"bg_seed_sd_at_start_percent", bg_seed_sd_percent},
           {"sd_used", pooled ? "the repetitions' sample sd pooled with the seed scatter at the start, floored (objective_definition)"
                              : "the repetitions' sample sd, floored (objective_definition)"},
           {"bg_residual_scale_percent", bg_scale_percent}, {"seeds", seeds}, {"pooled_with_seed_scatter", pooled},
           {"degrees_of_freedom", degrees_of_freedom()}};
+  if (!sieve_classes.empty()) {
+    nlohmann::ordered_json sieves = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < sieve_classes.size(); ++i) {
+      nlohmann::ordered_json s = {{"class", class_name(sieves_mm, sieve_classes[i])},
+                                  {"change_mean_percent", sieve_change_mean_percent[i]},
+                                  {"measured_sd_percent", sieve_measured_sd_percent[i]},
+                                  {"sd_used_percent", sieve_sd_percent[i]},
+                                  {"residual_scale_percent", sieve_scale_percent[i]}};
+      if (i < sieve_seed_sd_percent.size()) s["seed_sd_at_start_percent"] = sieve_seed_sd_percent[i];
+      sieves.push_back(s);
+    }
+    j["sieve_repetitions"] = sieve_repetitions;
+    j["sieves"] = sieves;
+  }
+  return j;
 }
 
 std::optional<double> first_crossing(const std::vector<double>& u, const std::vector<double>& f, double level) {
@@ -116,6 +161,31 @@ MeasuredTargets measured_targets(const Experiment& e, const ObjectiveSpec& spec,
     t.bg_sd_percent = std::max({t.bg_measured_sd_percent, spec.bg_floor_percent, spec.bg_floor_relative * t.bg_mean_percent});
     t.bg_scale_percent = t.bg_sd_percent * std::sqrt(1.0 / double(bg.size()) + 1.0 / double(seeds));
   }
+  if (spec.use_sieves) {
+    std::vector<std::vector<double>> changes;
+    std::size_t coarsest = 0;  // the coarsest class any repetition held material in, before or after
+    for (const Repetition& r : e.repetitions) {
+      std::vector<double> c = measured_sieve_change_percent(r);
+      if (c.empty()) continue;
+      for (std::size_t k = 0; k < r.sieve_before_g.size(); ++k)
+        if (r.sieve_before_g[k] > 0.0 || r.sieve_after_g[k] > 0.0) coarsest = std::max(coarsest, k + 1);
+      changes.push_back(std::move(c));
+    }
+    if (changes.empty()) throw std::invalid_argument("experiment " + e.id + " has no sieve masses before and after; the sieves cannot be fitted");
+    t.sieve_repetitions = changes.size();
+    t.sieves_mm = e.sieves_mm;
+    for (std::size_t c = 0; c <= coarsest; ++c) {
+      std::vector<double> x;
+      for (const auto& change : changes) x.push_back(change[c]);
+      const double mean = mean_of(x);
+      t.sieve_classes.push_back(c);
+      t.sieve_change_mean_percent.push_back(mean);
+      t.sieve_measured_sd_percent.push_back(sample_sd(x));
+      const double sd = std::max({sample_sd(x), spec.sieve_floor_percent, spec.sieve_floor_relative * std::abs(mean)});
+      t.sieve_sd_percent.push_back(sd);
+      t.sieve_scale_percent.push_back(sd * std::sqrt(1.0 / double(x.size()) + 1.0 / double(seeds)));
+    }
+  }
   return t;
 }
 
@@ -183,6 +253,18 @@ void pool_with_seed_scatter(MeasuredTargets& t, const ObjectiveSpec& spec, const
                                 spec.bg_floor_relative * t.bg_mean_percent});
     t.bg_scale_percent = t.bg_sd_percent * std::sqrt(1.0 / double(t.bg_repetitions) + 1.0 / k);
   }
+  if (spec.use_sieves) {
+    t.sieve_seed_sd_percent.clear();
+    for (std::size_t i = 0; i < t.sieve_classes.size(); ++i) {
+      std::vector<double> x;
+      for (const RunResult& run : seeds) x.push_back(simulated_sieve_change_percent(run).at(t.sieve_classes[i]));
+      const double seed_sd = sample_sd(x);
+      t.sieve_seed_sd_percent.push_back(seed_sd);
+      t.sieve_sd_percent[i] = std::max({pooled(t.sieve_sd_percent[i], t.sieve_repetitions, seed_sd), spec.sieve_floor_percent,
+                                        spec.sieve_floor_relative * std::abs(t.sieve_change_mean_percent[i])});
+      t.sieve_scale_percent[i] = t.sieve_sd_percent[i] * std::sqrt(1.0 / double(t.sieve_repetitions) + 1.0 / k);
+    }
+  }
   t.pooled = true;
 }
 
@@ -217,6 +299,13 @@ Residuals residuals(const MeasuredTargets& t, const ObjectiveSpec& spec, const s
     r.values.push_back((mean_of(bg) - t.bg_mean_percent) / t.bg_scale_percent);
     r.names.push_back("Bg");
   }
+  if (spec.use_sieves)
+    for (std::size_t i = 0; i < t.sieve_classes.size(); ++i) {
+      std::vector<double> x;
+      for (const RunResult& run : seeds) x.push_back(simulated_sieve_change_percent(run).at(t.sieve_classes[i]));
+      r.values.push_back((mean_of(x) - t.sieve_change_mean_percent[i]) / t.sieve_scale_percent[i]);
+      r.names.push_back(class_name(t.sieves_mm, t.sieve_classes[i]));
+    }
   return r;
 }
 

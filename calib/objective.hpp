@@ -26,8 +26,14 @@ struct ObjectiveSpec {
   double compression_floor_relative = 0.05;   // ... and at least this share of its mean
   double bg_floor_percent = 0.15;             // the sd of Bg is at least this ...
   double bg_floor_relative = 0.10;            // ... and at least this share of its mean
+  double sieve_floor_percent = 0.3;          // the sd of a sieve's change is at least this ...
+  double sieve_floor_relative = 0.10;         // ... and at least this share of its mean
   bool use_curve = true;
   bool use_bg = true;
+  // One residual per size class: the change of its retained share (after - before, percent of the
+  // specimen) beside Bg, for every class from the coarsest that holds material down to the pan. Bg
+  // cannot see where fragments go (it counts the volume that left its class); the sieves can.
+  bool use_sieves = false;
   // Only levels at or below this force count (the paper's stage 1 fits E on the initial curve).
   std::optional<double> max_level_kN;
   nlohmann::ordered_json to_json() const;
@@ -53,6 +59,13 @@ struct MeasuredTargets {
   // r = L^-1 (u_sim - u_meas). Empty: independent levels with compression_scale_m.
   Eigen::MatrixXd curve_covariance_cholesky;
   double bg_seed_sd_percent = 0.0;
+  // With use_sieves: the classes compared (0 the pan, k retained on sieve k - 1), and per class the
+  // measured mean change of the retained share, its sds and scale, as for Bg.
+  std::vector<std::size_t> sieve_classes;
+  std::vector<double> sieve_change_mean_percent, sieve_measured_sd_percent, sieve_sd_percent, sieve_scale_percent;
+  std::vector<double> sieve_seed_sd_percent;
+  std::vector<double> sieves_mm;
+  std::size_t sieve_repetitions = 0;
   double degrees_of_freedom() const;
   nlohmann::ordered_json to_json() const;
 };
@@ -70,7 +83,7 @@ std::optional<double> first_crossing(const RunResult& run, double level_N);
 double simulated_compression_at(const RunResult& run, double level_N);
 
 struct Residuals {
-  std::vector<double> values;      // curve levels, then Bg
+  std::vector<double> values;      // curve levels, then Bg, then the sieves
   std::vector<std::string> names;
   double sum_of_squares() const;
 };
