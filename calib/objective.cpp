@@ -33,7 +33,6 @@ nlohmann::ordered_json ObjectiveSpec::to_json() const {
   return j;
 }
 
-namespace {
 // A repetition's change of each class's retained share, pan first, in percent of what it weighed
 // before; empty without both sieve analyses.
 std::vector<double> measured_sieve_change_percent(const Repetition& r) {
@@ -49,16 +48,24 @@ std::vector<double> measured_sieve_change_percent(const Repetition& r) {
   return change;
 }
 
+std::size_t coarsest_sieve_class(const Experiment& e) {
+  std::size_t coarsest = 0;
+  for (const Repetition& r : e.repetitions)
+    for (std::size_t k = 0; k < r.sieve_before_g.size() && k < r.sieve_after_g.size(); ++k)
+      if (r.sieve_before_g[k] > 0.0 || r.sieve_after_g[k] > 0.0) coarsest = std::max(coarsest, k + 1);
+  return coarsest;
+}
+
 std::vector<double> simulated_sieve_change_percent(const RunResult& run) {
   std::vector<double> change;
   for (std::size_t c = 0; c < run.retained_after_percent.size(); ++c) change.push_back(run.retained_after_percent[c] - run.retained_before_percent[c]);
   return change;
 }
 
-std::string class_name(const std::vector<double>& sieves_mm, std::size_t c) {
+std::string sieve_class_name(const std::vector<double>& sieves_mm, std::size_t c) {
   return c == 0 ? std::string("sieve pan") : "sieve " + number_text(sieves_mm.at(c - 1)) + " mm";
 }
-}  // namespace
+
 
 nlohmann::ordered_json MeasuredTargets::to_json() const {
   nlohmann::ordered_json levels = nlohmann::ordered_json::array();
@@ -80,7 +87,7 @@ nlohmann::ordered_json MeasuredTargets::to_json() const {
   if (!sieve_classes.empty()) {
     nlohmann::ordered_json sieves = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < sieve_classes.size(); ++i) {
-      nlohmann::ordered_json s = {{"class", class_name(sieves_mm, sieve_classes[i])},
+      nlohmann::ordered_json s = {{"class", sieve_class_name(sieves_mm, sieve_classes[i])},
                                   {"change_mean_percent", sieve_change_mean_percent[i]},
                                   {"measured_sd_percent", sieve_measured_sd_percent[i]},
                                   {"sd_used_percent", sieve_sd_percent[i]},
@@ -163,13 +170,10 @@ MeasuredTargets measured_targets(const Experiment& e, const ObjectiveSpec& spec,
   }
   if (spec.use_sieves) {
     std::vector<std::vector<double>> changes;
-    std::size_t coarsest = 0;  // the coarsest class any repetition held material in, before or after
+    const std::size_t coarsest = coarsest_sieve_class(e);
     for (const Repetition& r : e.repetitions) {
       std::vector<double> c = measured_sieve_change_percent(r);
-      if (c.empty()) continue;
-      for (std::size_t k = 0; k < r.sieve_before_g.size(); ++k)
-        if (r.sieve_before_g[k] > 0.0 || r.sieve_after_g[k] > 0.0) coarsest = std::max(coarsest, k + 1);
-      changes.push_back(std::move(c));
+      if (!c.empty()) changes.push_back(std::move(c));
     }
     if (changes.empty()) throw std::invalid_argument("experiment " + e.id + " has no sieve masses before and after; the sieves cannot be fitted");
     t.sieve_repetitions = changes.size();
@@ -304,7 +308,7 @@ Residuals residuals(const MeasuredTargets& t, const ObjectiveSpec& spec, const s
       std::vector<double> x;
       for (const RunResult& run : seeds) x.push_back(simulated_sieve_change_percent(run).at(t.sieve_classes[i]));
       r.values.push_back((mean_of(x) - t.sieve_change_mean_percent[i]) / t.sieve_scale_percent[i]);
-      r.names.push_back(class_name(t.sieves_mm, t.sieve_classes[i]));
+      r.names.push_back(sieve_class_name(t.sieves_mm, t.sieve_classes[i]));
     }
   return r;
 }

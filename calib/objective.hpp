@@ -82,6 +82,14 @@ std::optional<double> first_crossing(const RunResult& run, double level_N);
 // counts at the compression of its peak.
 double simulated_compression_at(const RunResult& run, double level_N);
 
+// The change of each size class's retained share (after - before, percent; pan first): of a
+// repetition (empty without both sieve analyses) and of a run. The classes the sieves compare: every
+// one from the coarsest that any repetition holds material in down to the pan.
+std::vector<double> measured_sieve_change_percent(const Repetition& repetition);
+std::vector<double> simulated_sieve_change_percent(const RunResult& run);
+std::size_t coarsest_sieve_class(const Experiment& experiment);
+std::string sieve_class_name(const std::vector<double>& sieves_mm, std::size_t size_class);  // "sieve 8 mm", "sieve pan"
+
 struct Residuals {
   std::vector<double> values;      // curve levels, then Bg, then the sieves
   std::vector<std::string> names;

@@ -11,6 +11,7 @@
 
 #include "calib/instrument_reading.hpp"
 #include "calib/measured_band.hpp"
+#include "calib/objective.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
@@ -207,6 +208,27 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
                 std::sqrt(std::max(0.0, double(g_bg.transpose() * uncertainty.covariance * g_bg)))};
   MisfitTest peak{sp.mean, mp.mean, peak_seed_sd / std::sqrt(double(sp.n)), mp.sd / std::sqrt(double(mp.n)),
                   std::sqrt(std::max(0.0, double(g_peak.transpose() * uncertainty.covariance * g_peak)))};
+  // The sieves, class by class (the fit's parameter uncertainty is not propagated to them).
+  nlohmann::ordered_json sieves = nlohmann::ordered_json::array();
+  std::vector<std::vector<double>> measured_changes;
+  for (const Repetition& r : experiment.repetitions)
+    if (auto c = measured_sieve_change_percent(r); !c.empty()) measured_changes.push_back(std::move(c));
+  if (!measured_changes.empty())
+    for (std::size_t c = 0; c <= coarsest_sieve_class(experiment); ++c) {
+      std::vector<double> sim, meas;
+      for (const RunResult& r : base.runs) sim.push_back(simulated_sieve_change_percent(r).at(c));
+      for (const auto& m : measured_changes) meas.push_back(m.at(c));
+      const Stats s = stats_of(sim), m = stats_of(meas);
+      // The balance resolves a class to a few hundredths of a point, and untouched classes have no
+      // scatter at all: the measured sd is floored as the objective floors it.
+      const ObjectiveSpec floors;
+      const double measured_sd = std::max({m.sd, floors.sieve_floor_percent, floors.sieve_floor_relative * std::abs(m.mean)});
+      const MisfitTest test{s.mean, m.mean, (seed_scatter_known ? s.sd : measured_sd) / std::sqrt(double(s.n)),
+                            measured_sd / std::sqrt(double(std::max<std::size_t>(1, m.n))), 0.0};
+      nlohmann::ordered_json row = test.to_json();
+      row["class"] = sieve_class_name(experiment.sieves_mm, c);
+      sieves.push_back(row);
+    }
   out.curve = compare_curves(experiment, base.runs);
   out.runs = std::move(base.runs);
 
@@ -242,7 +264,10 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
                  {"propagated", spec.propagate ? nlohmann::ordered_json(uncertainty.names) : nlohmann::ordered_json::array()},
                  {"not_propagated", spec.propagate ? nlohmann::ordered_json(uncertainty.not_propagated)
                                                    : nlohmann::ordered_json("all (--no-propagate)")},
-                 {"sensitivities", sensitivities}};
+                 {"sensitivities", sensitivities},
+                 {"sieves", sieves},
+                 {"sieves_rule", "per size class, the change of its retained share (after - before, percent): the same test, the "
+                                 "measured sd floored at 0.3 points or 10 % (as the objective), without the parameters' uncertainty"}};
   j["runs_simulated"] = out.simulated;
   j["runs_reused"] = out.reused;
   j["run_ids"] = run_ids;  // ids of `database`; the keys find the same runs in any database

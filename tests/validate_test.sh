@@ -27,6 +27,9 @@ propagated=$(tr -d '\n ' < out/validation.json | grep -o '"propagated":\[[^]]*\]
 for key in curve_error_max_percent curve_error_rms_percent inside_band_percent bg_sim_mean_percent bg_sim_min_percent bg_sim_max_percent bg_meas_mean_percent; do
   grep -q "\"$key\": [-0-9]" out/validation.json || fail "validation file lacks $key"
 done
+# The sieves, class by class: the class the 10 mm spheres lose and the one they reach are compared.
+grep -q '"class": "sieve 8 mm"' out/validation.json && grep -q '"class": "sieve 4 mm"' out/validation.json ||
+  fail "validation file lacks the per-sieve misfits: $(grep -c '"class"' out/validation.json) classes"
 cp out/validation.json first.json
 "$cli" "${args[@]}" > second.txt || fail "second validate"
 second=$(field runs_simulated out/validation.json)
