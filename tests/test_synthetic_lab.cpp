@@ -139,9 +139,8 @@ TEST_CASE("every shipped synthetic dataset records the physics and the preparati
     INFO(id);
     CHECK(data.raw["provenance"]["generator"]["physics_version"] == ugm::physics_version);
   }
-  // ... and with today's default preparation (issue 14: packing-v4, the stiffening in sub-stages);
-  // dense_35kN still records packing-v2's single pour until it is re-made (three dense loadings).
-  for (const char* id : {"single_35kN", "single_20kN", "dense_50kN"}) {
+  // ... and with today's default preparation (issue 14: packing-v4, the stiffening in sub-stages).
+  for (const char* id : {"single_35kN", "single_20kN", "dense_35kN", "dense_50kN"}) {
     const ugm::Experiment data = ugm::load_experiment((shipped / id).string());
     INFO(id);
     CHECK(data.raw["provenance"]["generator"]["packing_version"] == ugm::generator_version_of(ugm::RunOptions{}.preparation));
