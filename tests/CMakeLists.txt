@@ -12,7 +12,9 @@ target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_C
 # tests that ask for a thread count (bit-identical runs with 1 and 2 threads) still get it, and
 # results do not depend on it.
 set(test_environment "OMP_NUM_THREADS=1")
-catch_discover_tests(ugm_unit_tests PROPERTIES ENVIRONMENT "${test_environment}")
+# --warn NoTests: a name CTest cannot pass through whole (a ";" splits it) matches no test case and
+# fails instead of passing with nothing run.
+catch_discover_tests(ugm_unit_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${test_environment}")
 
 # The command line, as a user meets it.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)

@@ -115,7 +115,7 @@ TEST_CASE("total energy never grows without external work in a closed box", "[de
   CHECK(system.contact_count() > 0);
 }
 
-TEST_CASE("local damping leaves a force-free flight alone; the settling drag decays it as exp(-c t)", "[dem][damping]") {
+TEST_CASE("local damping leaves a force-free flight alone, and the settling drag decays it as exp(-c t)", "[dem][damping]") {
   // Why the drag exists: Cundall's local damping acts through the unbalanced force, so a sphere
   // crossing a void with no force on it keeps its speed.
   Particles p;

@@ -11,7 +11,7 @@
 #include "io/simulation.hpp"
 #include "tests/test_paths.hpp"
 
-TEST_CASE("a miscalibrated instrument records u + dC P + s and reads it back; as recorded is the identity", "[instrument][variants]") {
+TEST_CASE("a miscalibrated instrument records u + dC P + s and reads it back, and as recorded is the identity", "[instrument][variants]") {
   const ugm::MiscalibratedInstrument off(0.02, 0.5);  // mm/kN, mm
   CHECK(off.recorded_m(3e-3, 10e3) == Approx(3e-3 + 0.2e-3 + 0.5e-3));
   CHECK(off.corrected_m(off.recorded_m(3e-3, 10e3), 10e3) == Approx(3e-3));
@@ -23,7 +23,7 @@ TEST_CASE("a miscalibrated instrument records u + dC P + s and reads it back; as
   CHECK(built->recorded_m(1e-3, 5e3) == Approx(1.5e-3));
 }
 
-TEST_CASE("the instrument never enters a simulation key; its parameters are refused by --fit and need the variant", "[instrument][variants][parameters]") {
+TEST_CASE("the instrument never enters a simulation key, and its parameters are refused by --fit and need the variant", "[instrument][variants][parameters]") {
   const ugm::Experiment experiment = ugm::load_experiment((ugm::test::fixtures / "mini_equal").string());
   const ugm::RunOptions options;
   ugm::ModelParameters base, off;

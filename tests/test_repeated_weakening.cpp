@@ -14,7 +14,7 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("repeated weakening: cw^k E after k fractures, a fragment of 1/sqrt(2)^k, at most n; n = 1 is the base law", "[weakening][variants]") {
+TEST_CASE("repeated weakening: cw^k E after k fractures, a fragment of 1/sqrt(2)^k, at most n, and n = 1 is the base law", "[weakening][variants]") {
   const ugm::StiffnessReduction base(0.3);
   const ugm::RepeatedWeakening once(0.3, 1.0);
   const ugm::FractureState first{45e9, 45e9, 1, 13e-3};

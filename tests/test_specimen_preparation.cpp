@@ -90,7 +90,7 @@ TEST_CASE("a sphere resting on a square layer stands out by its height above the
   CHECK(d.coordination_number == Approx(56.0 / 17.0));
 }
 
-TEST_CASE("a legacy preparation keeps its packing key; a layered one has its own", "[packing]") {
+TEST_CASE("a legacy preparation keeps its packing key, and a layered one has its own", "[packing]") {
   const ugm::SpecimenSpec legacy = mini_spec(ugm::PreparationSpec::legacy());
   CHECK_FALSE(ugm::specimen_spec_json(legacy).contains("preparation"));
   CHECK(ugm::specimen_spec_json(legacy)["generator"] == "packing-v2");
