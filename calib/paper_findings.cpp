@@ -91,7 +91,7 @@ std::vector<BreakagePoint> breakage_history(const Experiment& experiment, const 
 
   const SieveSet sieves = sieves_of(experiment);
   const auto fragments =
-      builtin_model_registry().make_fragment_model(run.parameters.fragments, run.parameters.values_of_variant("fragments", run.parameters.fragments));
+      builtin_model_registry().make_fragment_model(run.parameters.fragments, run.parameters.values_of(ModelRole::fragments));
   std::vector<double> diameters;
   for (double r : packing.radius_m) diameters.push_back(2.0 * r);
   const std::vector<double> before = sieve_spheres(sieves, diameters).retained_percent();

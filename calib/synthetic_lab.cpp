@@ -194,7 +194,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
   dataset.erase("repetitions");
   SeededRandom rng(lab.noise_seed);
   const auto instrument = builtin_model_registry().make_instrument(spec.parameters.instrument,
-                                                                   spec.parameters.values_of_variant("instrument", spec.parameters.instrument));
+                                                                   spec.parameters.values_of(ModelRole::instrument));
   nlohmann::ordered_json repetitions = nlohmann::ordered_json::array();
   nlohmann::ordered_json generator_reps = nlohmann::ordered_json::array();
   std::vector<std::pair<std::string, std::string>> curve_files;

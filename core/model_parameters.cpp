@@ -17,12 +17,6 @@ const ParameterDeclaration& declaration_of(const std::string& name) {
   return *d;
 }
 
-ModelRole role_of(const std::string& role) {
-  for (ModelRole r : all_model_roles)
-    if (role == role_name(r)) return r;
-  throw std::invalid_argument("unknown model role '" + role + "'; expected failure, weakening, fragments or instrument");
-}
-
 }  // namespace
 
 double ModelParameters::value(const std::string& name) const {
@@ -57,9 +51,9 @@ ParameterSet ModelParameters::values() const {
   return out;
 }
 
-ParameterSet ModelParameters::values_of_variant(const std::string& role, const std::string& variant) const {
+ParameterSet ModelParameters::values_of(ModelRole role) const {
   ParameterSet out;
-  for (const auto& d : builtin_model_registry().variant(role_of(role), variant).parameters) out[d.name] = value(d.name);
+  for (const auto& d : builtin_model_registry().variant(role, variant_of(role)).parameters) out[d.name] = value(d.name);
   return out;
 }
 

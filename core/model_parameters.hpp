@@ -37,7 +37,7 @@ class ModelParameters {
   std::vector<ParameterDeclaration> declarations() const;
   // Every one of those, resolved; and those one role's variant reads.
   ParameterSet values() const;
-  ParameterSet values_of_variant(const std::string& role, const std::string& variant) const;
+  ParameterSet values_of(ModelRole role) const;  // those the variant chosen for `role` reads
 
   // Throws std::invalid_argument naming the parameter, its value and the range expected, an unknown
   // variant, or a parameter set that the chosen variants do not read.

@@ -111,9 +111,9 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   DemSystem system(std::move(particles), material, mould, creeping_skin_m(d_min));
 
   const ModelRegistry& registry = builtin_model_registry();
-  const auto failure = registry.make_failure_law(parameters.failure, parameters.values_of_variant("failure", parameters.failure));
-  const auto weakening = registry.make_weakening(parameters.weakening, parameters.values_of_variant("weakening", parameters.weakening));
-  const auto fragments = registry.make_fragment_model(parameters.fragments, parameters.values_of_variant("fragments", parameters.fragments));
+  const auto failure = registry.make_failure_law(parameters.failure, parameters.values_of(ModelRole::failure));
+  const auto weakening = registry.make_weakening(parameters.weakening, parameters.values_of(ModelRole::weakening));
+  const auto fragments = registry.make_fragment_model(parameters.fragments, parameters.values_of(ModelRole::fragments));
   SeededRandom strength(options.strength_seed);
   // One quantile per particle per fracture it may undergo, the first ones as always.
   std::vector<double> quantiles(result.n_particles * static_cast<std::size_t>(std::max(1, weakening->max_fractures())));
