@@ -116,7 +116,7 @@ void run(ScatterOptions o) {
   const std::filesystem::path db_path = default_run_database_path(o.db);
   RunDatabase db(db_path);
   const std::int64_t study = db.begin_study("scatter", experiment.id,
-                                            {{"params", o.params}, {"seeds", o.spec.seeds}, {"vary", o.spec.vary}, {"m", o.spec.m_values},
+                                            {{"params", o.params}, {"seeds", o.spec.seeds}, {"first_seed", o.spec.first_seed}, {"vary", o.spec.vary}, {"m", o.spec.m_values},
                                              {"preparation", preparation_json(o.spec.run.preparation)},
                                              {"speed_mm_per_s", o.speed_mm_per_s > 0.0 ? nlohmann::json(o.speed_mm_per_s) : nlohmann::json(nullptr)}});
   ScatterStudy s;
@@ -208,7 +208,9 @@ void add_scatter_command(CLI::App& app) {
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   cmd->add_option("--params", o->params, "fit result file (fit_*.json); default: the paper's Table 3");
   cmd->add_option("--seeds", o->spec.seeds, "N seed pairs per m")->capture_default_str();
-  cmd->add_option("--vary", o->spec.vary, "strength (packing seed 1), packing (strength seed 1) or both")->capture_default_str();
+  cmd->add_option("--first-seed", o->spec.first_seed, "seeds first-seed .. first-seed + N - 1 (a dataset's repetitions use 101, 102, ...: their packings are reused)")
+      ->capture_default_str();
+  cmd->add_option("--vary", o->spec.vary, "strength (packing seed first-seed), packing (strength seed first-seed) or both")->capture_default_str();
   cmd->add_option("--m", o->spec.m_values, "Weibull moduli, comma-separated (default: the parameter set's)")->delimiter(',');
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   add_preparation_options(*cmd, o->spec.run.preparation);

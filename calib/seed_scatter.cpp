@@ -107,6 +107,7 @@ std::vector<double> loading_force_at(const std::vector<RunResult>& runs, double 
 
 void ScatterSpec::validate() const {
   if (seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": a scatter needs at least 2 seeds");
+  if (first_seed < 1) throw std::invalid_argument("--first-seed 0: seeds start at 1");
   if (vary != "strength" && vary != "packing" && vary != "both")
     throw std::invalid_argument("--vary '" + vary + "': expected strength, packing or both");
   for (double m : m_values)
@@ -127,11 +128,13 @@ std::optional<double> correlation_over_seeds(const std::vector<double>& a, const
   return std::clamp(r, -1.0, 1.0);  // rounding may step just outside
 }
 
-std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds) {
+std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds, std::uint64_t first_seed) {
   std::vector<SeedPair> pairs;
-  for (int k = 1; k <= seeds; ++k) {
-    const auto s = static_cast<std::uint64_t>(k);
-    pairs.push_back(vary == "strength" ? SeedPair{1, s} : vary == "packing" ? SeedPair{s, 1} : SeedPair{s, s});
+  for (int k = 0; k < seeds; ++k) {
+    const std::uint64_t s = first_seed + static_cast<std::uint64_t>(k);
+    pairs.push_back(vary == "strength"  ? SeedPair{first_seed, s}
+                    : vary == "packing" ? SeedPair{s, first_seed}
+                                        : SeedPair{s, s});
   }
   return pairs;
 }
@@ -141,7 +144,7 @@ ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Exp
   spec.validate();
   const Experiment experiment = as_read_by(recorded, parameters);
   const std::vector<double> ms = spec.m_values.empty() ? std::vector<double>{parameters.value("m")} : spec.m_values;
-  const std::vector<SeedPair> pairs = scatter_seed_pairs(spec.vary, spec.seeds);
+  const std::vector<SeedPair> pairs = scatter_seed_pairs(spec.vary, spec.seeds, spec.first_seed);
 
   // Reference compressions: a quarter, half and three quarters of the measured mean compression at
   // Pmax (of the first m's simulated mean when there are no measured curves).

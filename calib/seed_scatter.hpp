@@ -3,6 +3,7 @@
 // N seed pairs at each Weibull modulus m, the mean and spread of Bg, the spread of the force at
 // reference compressions, and the measured repetitions' spread beside them.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -18,14 +19,17 @@ namespace ugm {
 
 struct ScatterSpec {
   int seeds = 8;
-  std::string vary = "both";        // strength: packing seed 1, strength 1..N; packing: the reverse; both: (k, k)
+  // The seeds are first_seed .. first_seed + N - 1, so that a study can reuse the packings another
+  // made (a dataset's repetitions use 101, 102, ...) and two studies can be told apart.
+  std::uint64_t first_seed = 1;
+  std::string vary = "both";        // strength: packing seed first, strength the N seeds; packing: the reverse; both: (k, k)
   std::vector<double> m_values;     // empty: the parameter set's own m
   RunOptions run;
   int parallel_seeds = 0;
-  void validate() const;            // throws on N < 2, an unknown `vary`, m <= 0
+  void validate() const;            // throws on N < 2, a first seed 0, an unknown `vary`, m <= 0
 };
 
-std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds);
+std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds, std::uint64_t first_seed = 1);
 
 // Pearson correlation of a per-seed descriptor with an outcome over the seeds; none with fewer than
 // 3 seeds or when either side does not vary (a descriptor of one packing read over several strength

@@ -23,4 +23,10 @@ grep -q "curves deviate from their mean by [0-9.]* % (median over 1 triples" fir
 grep -q '"top_protrusion_mm"' out/scatter_mini_crush.json || fail "no descriptors in the JSON"
 "$cli" "${args[@]}" > second.txt || fail "second scatter"
 grep -q "0 DEM runs simulated, 6 reused" second.txt || fail "a repeated scatter simulated again: $(tail -1 second.txt)"
+# --first-seed moves the seed range (a dataset's repetitions use 101, 102, ...); 0 is refused.
+"$cli" scatter --experiment data --seeds 2 --m 2 --vary strength --first-seed 2 --cache cache --db runs.sqlite --out moved --quiet > moved.txt ||
+  fail "scatter --first-seed 2"
+grep -A10 '"seed_pairs"' moved/scatter_mini_crush.json | tr -d ' \n' | grep -q '\[\[2,2\],\[2,3\]\]' || fail "--first-seed 2: seed pairs are not (2, 2..3)"
+"$cli" scatter --experiment data --seeds 2 --first-seed 0 --cache cache --db runs.sqlite --out zero --quiet > zero.txt 2>&1 && fail "--first-seed 0 was accepted"
+grep -q "first-seed 0" zero.txt || fail "--first-seed 0: no message naming it: $(cat zero.txt)"
 echo "scatter: $(sed -n 3,4p first.txt | tr -s ' ')"
