@@ -6,6 +6,8 @@
 
 #include <filesystem>
 
+#include "calib/calibration.hpp"
+#include "calib/synthetic_lab.hpp"
 #include "core/model_registry.hpp"
 #include "io/simulation.hpp"
 #include "core/size_dependent_weakening.hpp"
@@ -70,4 +72,35 @@ TEST_CASE("size-dependent weakening on a crushing mini experiment: bit-identical
   const ugm::RunResult c = ugm::simulate(mini.experiment, stiffer, mini.options);
   INFO("compression at Pmax: base " << a.compression.compression_at_peak_m << " m, beta -3 " << c.compression.compression_at_peak_m << " m");
   CHECK(c.compression.compression_at_peak_m < a.compression.compression_at_peak_m);
+}
+
+// The recovery the discrepancy analysis relies on: a beta planted in synthetic data is found by a
+// fit that is not told it. On equal spheres beta only rescales cw; a graded mini (5.6-16 mm, about
+// 170 spheres) fractures particles of several sizes, so beta bends the curve in its own way.
+// Measured at 4 seeds: -2.13 +- 0.98 for a planted -2 (95 s on 2 busy cores).
+TEST_CASE("a fit of beta alone recovers a beta planted in graded mini data", "[fit][slow][variants]") {
+  const fs::path dir = ugm::test::scratch("fit_beta_recovery");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.weakening = "size-dependent";
+  truth.parameters.set("sigma_w_MPa", 150.0);  // Bg 10-17 %: particles of every size fracture
+  truth.parameters.set("beta", -2.0);          // fractured 6 mm particles keep 1.0 of E, 16 mm ones 0.2
+  truth.run.cache_dir = dir / "cache";
+  ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / "mini_graded").string()), truth, dir / "data");
+  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
+
+  ugm::FitSpec spec;
+  spec.fit = {"beta"};  // start: the base model's 0
+  spec.start.weakening = "size-dependent";
+  spec.start.set("sigma_w_MPa", 150.0);
+  spec.seeds = 4;  // seeds 1-4 against the data's 101-104: not the data's own specimens
+  spec.max_evals = 16;
+  spec.run.cache_dir = dir / "cache";
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
+  const auto& beta = fit.json["parameters"]["beta"];
+  INFO(beta.dump());
+  REQUIRE(beta["identifiable"].get<bool>());
+  CHECK(beta["ci95"][0].get<double>() <= -2.0);
+  CHECK(beta["ci95"][1].get<double>() >= -2.0);
+  CHECK(beta["value"].get<double>() < -1.0);  // found on the side it was planted, not left at the start
+  CHECK(fit.json["parameters"]["weakening"] == "size-dependent");
 }
