@@ -225,9 +225,14 @@ void run(FitOptions o) {
     const auto& p = result.json["parameters"][name];
     if (p["stderr"].is_null())
       std::printf("  %-12s %10.4g   not identifiable\n", name.c_str(), p["value"].get<double>());
-    else
-      std::printf("  %-12s %10.4g +- %-9.3g 95 %% [%.4g, %.4g]\n", name.c_str(), p["value"].get<double>(), p["stderr"].get<double>(),
-                  p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
+    else {
+      // The floor the measured repetitions set: more seeds cannot narrow the interval below it.
+      char floor[80] = "";
+      if (p.contains("stderr_unlimited_seeds"))
+        std::snprintf(floor, sizeof floor, "; with unlimited seeds +- %.3g", p["stderr_unlimited_seeds"].get<double>());
+      std::printf("  %-12s %10.4g +- %-9.3g 95 %% [%.4g, %.4g]%s\n", name.c_str(), p["value"].get<double>(), p["stderr"].get<double>(),
+                  p["ci95"][0].get<double>(), p["ci95"][1].get<double>(), floor);
+    }
   }
   if (result.json.contains("m_from_seed_scatter")) {
     const auto& m = result.json["m_from_seed_scatter"];

@@ -162,6 +162,26 @@ std::vector<double> memo_key(const ModelParameters& p) {
   return key;
 }
 
+// The linearised covariance (J^T J)^-1 times `scale`, on the directions the data see; a
+// parameter with a share of more than 0.1 in a direction they do not see is flagged in `flat`.
+Eigen::MatrixXd linearised_covariance(const Eigen::MatrixXd& J, double scale, std::vector<bool>& flat) {
+  const Eigen::Index n = J.cols();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(J.transpose() * J);
+  const double largest = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
+    const double lambda = eig.eigenvalues()(k);
+    const Eigen::VectorXd v = eig.eigenvectors().col(k);
+    if (lambda > 1e-10 * largest && lambda > 1e-12) {
+      cov += v * v.transpose() / lambda;
+    } else {
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (std::abs(v(i)) > 0.1) flat[static_cast<std::size_t>(i)] = true;
+    }
+  }
+  return cov * scale;
+}
+
 }  // namespace
 
 Bounds default_bounds(const std::string& name) {
@@ -270,6 +290,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
     for (std::size_t k = 0; k < part.values.size(); ++k) {
       all.values.push_back(part.values[k]);
       all.names.push_back(joint ? experiments[e].id + ": " + part.names[k] : part.names[k]);
+      all.repetitions.push_back(part.repetitions[k]);
     }
   };
   std::map<std::vector<double>, Evaluated> memo;
@@ -397,22 +418,16 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   const double chi2 = at_best.residuals.sum_of_squares();
   const double dof = std::max(1.0, double(m_res) - double(n));
   const double scale = std::max(1.0, chi2 / dof);  // a misfit larger than the scatter widens the intervals
-  const Eigen::MatrixXd H = J.transpose() * J;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
-  const double largest = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   std::vector<bool> flat_direction(n, false);
-  for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
-    const double lambda = eig.eigenvalues()(k);
-    const Eigen::VectorXd v = eig.eigenvectors().col(k);
-    if (lambda > 1e-10 * largest && lambda > 1e-12) {
-      cov += v * v.transpose() / lambda;
-    } else {
-      for (std::size_t i = 0; i < n; ++i)
-        if (std::abs(v(static_cast<Eigen::Index>(i))) > 0.1) flat_direction[i] = true;
-    }
-  }
-  cov *= scale;
+  const Eigen::MatrixXd cov = linearised_covariance(J, scale, flat_direction);
+  // What more seeds could buy: each residual's scale is sd sqrt(1/n + 1/K); were the simulated mean
+  // exact (K unlimited) it would be sd sqrt(1/n), so each row of J grows by sqrt(1 + n/K). The
+  // standard errors left then are the floor that the laboratory's n repetitions set.
+  Eigen::MatrixXd J_unlimited_seeds = J;
+  for (Eigen::Index k = 0; k < m_res; ++k)
+    J_unlimited_seeds.row(k) *= std::sqrt(1.0 + double(at_best.residuals.repetitions[static_cast<std::size_t>(k)]) / double(spec.seeds));
+  std::vector<bool> flat_unlimited(n, false);
+  const Eigen::MatrixXd cov_unlimited_seeds = linearised_covariance(J_unlimited_seeds, scale, flat_unlimited);
 
   // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known (in a
   // joint fit each experiment's scales from its own; the fewest set the quantile).
@@ -436,9 +451,11 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
     const bool identifiable = !flat_direction[i] && J.col(static_cast<Eigen::Index>(i)).norm() > 0.0 && 2 * t_quantile * se < range;
     if (identifiable) {
       stderrs[i] = se;
+      const auto ii = static_cast<Eigen::Index>(i);
       parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", se},
                           {"ci95", {std::max(bounds[i].lower, value - t_quantile * se), std::min(bounds[i].upper, value + t_quantile * se)}},
-                          {"identifiable", true}, {"jacobian_step", steps[i]}};
+                          {"identifiable", true}, {"jacobian_step", steps[i]},
+                          {"stderr_unlimited_seeds", std::sqrt(std::max(0.0, cov_unlimited_seeds(ii, ii)))}};
     } else {
       parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", nullptr}, {"ci95", nullptr}, {"identifiable", false},
                           {"jacobian_step", steps[i]}};
@@ -519,7 +536,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   out["correlation"] = {{"names", spec.fit}, {"matrix", correlation}};
   out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by central differences with steps of " +
                               number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
-                              number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds";
+                              number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds; stderr_unlimited_seeds: the same with the simulated means exact (each residual's scale sd sqrt(1/n) instead of sd sqrt(1/n + 1/K)), the floor that the measured repetitions set";
   out["warnings"] = warnings;
   out["objective"] = chi2;
   out["chi2_per_dof"] = chi2 / dof;

@@ -296,12 +296,14 @@ Residuals residuals(const MeasuredTargets& t, const ObjectiveSpec& spec, const s
     else
       for (std::size_t l = 0; l < levels; ++l) whitened(static_cast<Eigen::Index>(l)) = difference(static_cast<Eigen::Index>(l)) / t.compression_scale_m[l];
     for (std::size_t l = 0; l < levels; ++l) r.values.push_back(whitened(static_cast<Eigen::Index>(l)));
+    r.repetitions.assign(levels, t.curve_repetitions);
   }
   if (spec.use_bg) {
     std::vector<double> bg;
     for (const RunResult& run : seeds) bg.push_back(run.bg_percent);
     r.values.push_back((mean_of(bg) - t.bg_mean_percent) / t.bg_scale_percent);
     r.names.push_back("Bg");
+    r.repetitions.push_back(t.bg_repetitions);
   }
   if (spec.use_sieves)
     for (std::size_t i = 0; i < t.sieve_classes.size(); ++i) {
@@ -309,6 +311,7 @@ Residuals residuals(const MeasuredTargets& t, const ObjectiveSpec& spec, const s
       for (const RunResult& run : seeds) x.push_back(simulated_sieve_change_percent(run).at(t.sieve_classes[i]));
       r.values.push_back((mean_of(x) - t.sieve_change_mean_percent[i]) / t.sieve_scale_percent[i]);
       r.names.push_back(sieve_class_name(t.sieves_mm, t.sieve_classes[i]));
+      r.repetitions.push_back(t.sieve_repetitions);
     }
   return r;
 }

@@ -93,6 +93,10 @@ std::string sieve_class_name(const std::vector<double>& sieves_mm, std::size_t s
 struct Residuals {
   std::vector<double> values;      // curve levels, then Bg, then the sieves
   std::vector<std::string> names;
+  // Per residual, the n repetitions behind its measured mean. Its scale is sd sqrt(1/n + 1/K): with
+  // unlimited seeds it would be sd sqrt(1/n), so the residual would be sqrt(1 + n/K) times larger.
+  // That is what tells a user whether more seeds or more laboratory repetitions narrow a fit.
+  std::vector<std::size_t> repetitions;
   double sum_of_squares() const;
 };
 

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "calib/calibration.hpp"
@@ -102,5 +103,8 @@ TEST_CASE("a fit of beta alone recovers a beta planted in graded mini data", "[f
   CHECK(beta["ci95"][0].get<double>() <= -2.0);
   CHECK(beta["ci95"][1].get<double>() >= -2.0);
   CHECK(beta["value"].get<double>() < -1.0);  // found on the side it was planted, not left at the start
+  // Curves and Bg both rest on the 4 repetitions against 4 seeds: with the simulated mean exact every
+  // residual scale shrinks by sqrt(1/4) / sqrt(1/4 + 1/4), so the standard error by sqrt(2).
+  CHECK(beta["stderr_unlimited_seeds"].get<double>() == Approx(beta["stderr"].get<double>() / std::sqrt(2.0)).epsilon(1e-9));
   CHECK(fit.json["parameters"]["weakening"] == "size-dependent");
 }
