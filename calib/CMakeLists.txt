@@ -11,6 +11,10 @@ add_library(ugm_calib
   recorded_simulation.cpp
   run_queries.cpp
   objective.cpp
+  seed_runs.cpp
+  box_search.cpp
+  fit_uncertainty.cpp
+  fit_file.cpp
   calibration.cpp
   paper_procedure.cpp
   validation.cpp

@@ -2,8 +2,6 @@
 
 #include "core/model_registry.hpp"
 
-#include <nlopt.hpp>
-
 #include <gsl/gsl_cdf.h>
 
 #include <Eigen/Dense>
@@ -13,15 +11,14 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <map>
-#include <mutex>
 #include <numeric>
-#include <thread>
 
 #include "calib/instrument_reading.hpp"
+#include "calib/box_search.hpp"
+#include "calib/fit_uncertainty.hpp"
 #include "calib/measured_band.hpp"
-#include "calib/recorded_simulation.hpp"
+#include "calib/run_database.hpp"
 #include "core/build_version.hpp"
 #include "core/number_text.hpp"
 #include "io/packing_store.hpp"
@@ -31,20 +28,8 @@ namespace ugm {
 
 namespace {
 
-const std::map<std::string, nlopt::algorithm>& local_algorithms() {
-  static const std::map<std::string, nlopt::algorithm> a{
-      {"bobyqa", nlopt::LN_BOBYQA}, {"sbplx", nlopt::LN_SBPLX}, {"cobyla", nlopt::LN_COBYLA}, {"neldermead", nlopt::LN_NELDERMEAD}};
-  return a;
-}
-const std::map<std::string, nlopt::algorithm>& global_algorithms() {
-  static const std::map<std::string, nlopt::algorithm> a{{"direct-l", nlopt::GN_DIRECT_L}, {"crs2", nlopt::GN_CRS2_LM}};
-  return a;
-}
-
-std::string known(const std::map<std::string, nlopt::algorithm>& m) {
-  std::string s;
-  for (const auto& [name, _] : m) s += (s.empty() ? "" : ", ") + name;
-  return s;
+BoxSearchOptions search_options_of(const FitSpec& spec) {
+  return {spec.algorithm, spec.global, spec.global_algorithm, spec.max_evals, spec.xtol_rel};
 }
 
 Bounds bounds_of(const FitSpec& spec, const std::string& name) {
@@ -52,106 +37,19 @@ Bounds bounds_of(const FitSpec& spec, const std::string& name) {
   return it == spec.bounds.end() ? default_bounds(name) : it->second;
 }
 
-// K seeds of one parameter point, in parallel threads, each with its own database connection.
+// The K seeds (k, k) of one parameter point of one experiment: the fit's common random numbers.
 class SeedEvaluator {
  public:
-  SeedEvaluator(std::filesystem::path db, const Experiment& e, const FitSpec& spec) : db_(std::move(db)), experiment_(e), spec_(spec) {
-    const int cores = std::max(1u, std::thread::hardware_concurrency());
-    cores_ = cores;
-    parallel_ = spec.parallel_seeds > 0 ? spec.parallel_seeds : std::min(cores, spec.seeds);
-  }
-
-  struct Point {
-    std::vector<RunResult> runs;
-    std::vector<std::int64_t> run_ids;
-    int simulated = 0, reused = 0;
-  };
-
+  SeedEvaluator(std::filesystem::path db, const Experiment& e, const FitSpec& spec) : db_(std::move(db)), experiment_(e), spec_(spec) {}
+  using Point = SeedRuns;
   Point evaluate(const ModelParameters& p) const {
-    std::vector<SeedPair> pairs;
-    for (int k = 1; k <= spec_.seeds; ++k) pairs.push_back({static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(k)});
-    return evaluate(p, pairs);
-  }
-
-  // `finished`, when given, hears of each run as it lands (from the worker threads, one at a time).
-  Point evaluate(const ModelParameters& p, const std::vector<SeedPair>& pairs,
-                 const std::function<void(const std::string&)>& finished = {}) const {
-    Point out;
-    std::mutex say;
-    int landed = 0;
-    const int count = static_cast<int>(pairs.size());
-    out.runs.resize(pairs.size());
-    out.run_ids.resize(out.runs.size());
-    std::vector<char> reused(out.runs.size(), 0);
-    auto options_for = [&](int k) {
-      RunOptions o = spec_.run;
-      o.packing_seed = pairs[static_cast<std::size_t>(k)].packing;
-      o.strength_seed = pairs[static_cast<std::size_t>(k)].strength;
-      return o;
-    };
-    auto tell = [&](const RunOptions& o, const RecordedRun& r) {
-      if (!finished) return;
-      const std::lock_guard<std::mutex> lock(say);
-      char line[200];
-      std::snprintf(line, sizeof line, "  seed (%llu, %llu) %s, %d of %d: Bg %.2f %%, %.2f mm at Pmax, %.0f s",
-                    static_cast<unsigned long long>(o.packing_seed), static_cast<unsigned long long>(o.strength_seed),
-                    r.reused ? "from the database" : "simulated", ++landed, count, r.result.bg_percent,
-                    1e3 * r.result.compression.compression_at_peak_m, r.reused ? 0.0 : r.result.wall_s);
-      finished(line);
-    };
-    // Recorded runs are read first, so that the cores are shared among the runs still to simulate
-    // alone: a lone missing seed runs on every core, not on its share of K (the thread count does
-    // not change a result, decision 19).
-    std::vector<int> missing;
-    {
-      RunDatabase db(db_);
-      for (int k = 0; k < count; ++k) {
-        const RunOptions o = options_for(k);
-        if (const auto id = db.find_done(simulation_key(experiment_, p, o))) {
-          RecordedRun r{db.load_result(*id), *id, true};
-          tell(o, r);
-          out.runs[k] = std::move(r.result);
-          out.run_ids[k] = *id;
-          reused[k] = 1;
-        } else {
-          missing.push_back(k);
-        }
-      }
-    }
-    const int to_simulate = static_cast<int>(missing.size());
-    const int parallel = std::max(1, std::min(parallel_, to_simulate));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel));
-    std::vector<std::thread> workers;
-    for (int w = 0; w < parallel && to_simulate > 0; ++w)
-      workers.emplace_back([&, w] {
-        try {
-          RunDatabase db(db_);
-          for (int j = w; j < to_simulate; j += parallel) {
-            const int k = missing[static_cast<std::size_t>(j)];
-            RunOptions o = options_for(k);
-            o.threads = std::max(1, cores_ / parallel);
-            RecordedRun r = simulate_recorded(db, experiment_, p, o);
-            tell(o, r);
-            out.runs[k] = std::move(r.result);
-            out.run_ids[k] = r.run_id;
-            reused[k] = r.reused;
-          }
-        } catch (...) {
-          errors[static_cast<std::size_t>(w)] = std::current_exception();
-        }
-      });
-    for (auto& t : workers) t.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-    for (char r : reused) (r ? out.reused : out.simulated) += 1;
-    return out;
+    return simulate_seed_pairs(db_, experiment_, p, fit_seed_pairs(spec_.seeds), spec_.run, spec_.parallel_seeds);
   }
 
  private:
   std::filesystem::path db_;
   const Experiment& experiment_;
   const FitSpec& spec_;
-  int parallel_ = 1, cores_ = 1;
 };
 
 // A point's identity for the memo: every fittable value and whether contacts may fail.
@@ -160,26 +58,6 @@ std::vector<double> memo_key(const ModelParameters& p) {
   for (const auto& d : p.declarations()) key.push_back(p.value(d.name));
   key.push_back(p.breakage ? 1.0 : 0.0);
   return key;
-}
-
-// The linearised covariance (J^T J)^-1 times `scale`, on the directions the data see; a
-// parameter with a share of more than 0.1 in a direction they do not see is flagged in `flat`.
-Eigen::MatrixXd linearised_covariance(const Eigen::MatrixXd& J, double scale, std::vector<bool>& flat) {
-  const Eigen::Index n = J.cols();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(J.transpose() * J);
-  const double largest = std::max(eig.eigenvalues().maxCoeff(), 1e-300);
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
-  for (Eigen::Index k = 0; k < eig.eigenvalues().size(); ++k) {
-    const double lambda = eig.eigenvalues()(k);
-    const Eigen::VectorXd v = eig.eigenvectors().col(k);
-    if (lambda > 1e-10 * largest && lambda > 1e-12) {
-      cov += v * v.transpose() / lambda;
-    } else {
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (std::abs(v(i)) > 0.1) flat[static_cast<std::size_t>(i)] = true;
-    }
-  }
-  return cov * scale;
 }
 
 }  // namespace
@@ -219,10 +97,7 @@ void FitSpec::validate() const {
   start.validate();
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
   if (max_evals < 0) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected 0 (uncertainty at the start point only) or more");
-  if (!local_algorithms().count(algorithm))
-    throw std::invalid_argument("--algorithm '" + algorithm + "': unknown; expected one of " + known(local_algorithms()));
-  if (global && !global_algorithms().count(global_algorithm))
-    throw std::invalid_argument("--global-algorithm '" + global_algorithm + "': unknown; expected one of " + known(global_algorithms()));
+  search_options_of(*this).validate();
 }
 
 void check_fit_experiments(const std::vector<Experiment>& experiments) {
@@ -320,67 +195,32 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
     return memo.emplace(key, std::move(out)).first->second;
   };
 
-  auto objective = [&](const std::vector<double>& x) {
-    const ModelParameters p = to_parameters(x);
-    ++result.evaluations;
-    const double value = evaluate(p, "evaluation").residuals.sum_of_squares();
-    if (value < best_objective) best_objective = value, best_x = x;
-    if (progress) {
-      FitProgress f;
-      f.evaluation = result.evaluations;
-      f.max_evaluations = spec.max_evals;
-      f.objective = value;
-      f.best_objective = best_objective;
-      f.best = to_parameters(best_x);
-      f.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-      f.stage = stage;
-      progress(f);
-    }
-    return value;
-  };
-  struct Thunk {
-    std::function<double(const std::vector<double>&)> f;
-  } thunk{objective};
-  auto nlopt_objective = [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Thunk*>(data)->f(x); };
-
   best_objective = evaluate(spec.start, "start", /*pool_seed_scatter=*/true).residuals.sum_of_squares();
   std::vector<double> x(n);
   for (std::size_t i = 0; i < n; ++i)
     x[i] = (spec.start.value(spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
   best_x = x;  // the start point stands until a search finds better (or when max_evals is 0)
   try {
-    int local_evals = spec.max_evals;
-    if (spec.global && spec.max_evals > 1) {
-      stage = "global";
-      nlopt::opt g(global_algorithms().at(spec.global_algorithm), static_cast<unsigned>(n));
-      g.set_lower_bounds(std::vector<double>(n, 0.0));
-      g.set_upper_bounds(std::vector<double>(n, 1.0));
-      g.set_min_objective(nlopt_objective, &thunk);
-      g.set_maxeval(spec.max_evals / 2);
-      double value = 0.0;
-      try {
-        g.optimize(x, value);
-      } catch (const nlopt::roundoff_limited&) {
+    auto objective = [&](const std::vector<double>& at, const std::string& stage_now) {
+      const ModelParameters p = to_parameters(at);
+      ++result.evaluations;
+      stage = stage_now;
+      const double value = evaluate(p, "evaluation").residuals.sum_of_squares();
+      if (value < best_objective) best_objective = value, best_x = at;
+      if (progress) {
+        FitProgress f;
+        f.evaluation = result.evaluations;
+        f.max_evaluations = spec.max_evals;
+        f.objective = value;
+        f.best_objective = best_objective;
+        f.best = to_parameters(best_x);
+        f.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+        f.stage = stage;
+        progress(f);
       }
-      x = best_x;
-      local_evals = spec.max_evals - result.evaluations;
-      stage = "local";
-    }
-    if (local_evals > 0) {
-      nlopt::opt local(local_algorithms().at(spec.algorithm), static_cast<unsigned>(n));
-      local.set_lower_bounds(std::vector<double>(n, 0.0));
-      local.set_upper_bounds(std::vector<double>(n, 1.0));
-      local.set_min_objective(nlopt_objective, &thunk);
-      local.set_maxeval(local_evals);
-      local.set_xtol_rel(spec.xtol_rel);
-      local.set_initial_step(std::vector<double>(n, 0.1));
-      double value = 0.0;
-      try {
-        local.optimize(x, value);
-      } catch (const nlopt::roundoff_limited&) {
-        // the best point found so far stands
-      }
-    }
+      return value;
+    };
+    minimise_in_unit_box(objective, x, best_objective, search_options_of(spec));
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", error.what()}});
     throw;
@@ -418,25 +258,16 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   const double chi2 = at_best.residuals.sum_of_squares();
   const double dof = std::max(1.0, double(m_res) - double(n));
   const double scale = std::max(1.0, chi2 / dof);  // a misfit larger than the scatter widens the intervals
-  std::vector<bool> flat_direction(n, false);
-  const Eigen::MatrixXd cov = linearised_covariance(J, scale, flat_direction);
-  // What more seeds could buy: each residual's scale is sd sqrt(1/n + 1/K); were the simulated mean
-  // exact (K unlimited) it would be sd sqrt(1/n), so each row of J grows by sqrt(1 + n/K). The
-  // standard errors left then are the floor that the laboratory's n repetitions set.
-  Eigen::MatrixXd J_unlimited_seeds = J;
-  for (Eigen::Index k = 0; k < m_res; ++k)
-    J_unlimited_seeds.row(k) *= std::sqrt(1.0 + double(at_best.residuals.repetitions[static_cast<std::size_t>(k)]) / double(spec.seeds));
-  std::vector<bool> flat_unlimited(n, false);
-  const Eigen::MatrixXd cov_unlimited_seeds = linearised_covariance(J_unlimited_seeds, scale, flat_unlimited);
-
   // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known (in a
   // joint fit each experiment's scales from its own; the fewest set the quantile).
   double scale_dof = HUGE_VAL;
   for (const MeasuredTargets& t : targets) scale_dof = std::min(scale_dof, t.degrees_of_freedom());
   const double t_quantile = gsl_cdf_tdist_Pinv(0.975, scale_dof);
+  std::vector<FittedParameter> fitted;
+  for (std::size_t i = 0; i < n; ++i) fitted.push_back({spec.fit[i], best.value(spec.fit[i]), bounds[i], steps[i]});
+  const LinearisedUncertainty uncertainty =
+      linearised_uncertainty(J, at_best.residuals.repetitions, spec.seeds, scale, t_quantile, fitted);
   nlohmann::ordered_json parameters;
-  std::vector<std::string> warnings;
-  std::vector<double> stderrs(n, HUGE_VAL);
   for (const ParameterDeclaration& declared : best.declarations()) {
     const std::string& name = declared.name;
     const auto pos = std::find(spec.fit.begin(), spec.fit.end(), name);
@@ -446,45 +277,18 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
       continue;
     }
     const std::size_t i = static_cast<std::size_t>(pos - spec.fit.begin());
-    const double se = std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i))));
-    const double range = bounds[i].upper - bounds[i].lower;
-    const bool identifiable = !flat_direction[i] && J.col(static_cast<Eigen::Index>(i)).norm() > 0.0 && 2 * t_quantile * se < range;
-    if (identifiable) {
-      stderrs[i] = se;
-      const auto ii = static_cast<Eigen::Index>(i);
-      parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", se},
-                          {"ci95", {std::max(bounds[i].lower, value - t_quantile * se), std::min(bounds[i].upper, value + t_quantile * se)}},
-                          {"identifiable", true}, {"jacobian_step", steps[i]},
-                          {"stderr_unlimited_seeds", std::sqrt(std::max(0.0, cov_unlimited_seeds(ii, ii)))}};
-    } else {
+    const ParameterInterval& u = uncertainty.parameters[i];
+    if (u.identifiable)
+      parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", u.stderr_}, {"ci95", {u.ci95_lower, u.ci95_upper}},
+                          {"identifiable", true}, {"jacobian_step", steps[i]}, {"stderr_unlimited_seeds", u.stderr_unlimited_seeds}};
+    else
       parameters[name] = {{"value", value}, {"fitted", true}, {"stderr", nullptr}, {"ci95", nullptr}, {"identifiable", false},
                           {"jacobian_step", steps[i]}};
-      warnings.push_back(name + " is not identifiable from these data: changing it by +-" + number_text(steps[i]) +
-                         (J.col(static_cast<Eigen::Index>(i)).norm() == 0.0 ? " changes no residual at all"
-                                                                            : " is not told apart from the others within the bounds") +
-                         "; its value is the optimiser's last point, not a measurement");
-    }
   }
   if (best.failure != builtin_model_registry().base_variant(ModelRole::failure)) parameters["failure"] = best.failure;
   if (best.instrument != builtin_model_registry().base_variant(ModelRole::instrument)) parameters["instrument"] = best.instrument;
   parameters["weakening"] = best.weakening;
   parameters["fragments"] = best.fragments;
-  nlohmann::ordered_json correlation = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < n; ++i) {
-    nlohmann::ordered_json row = nlohmann::ordered_json::array();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (!std::isfinite(stderrs[i]) || !std::isfinite(stderrs[j]) || stderrs[i] == 0 || stderrs[j] == 0) {
-        row.push_back(nullptr);
-        continue;
-      }
-      const double c = cov(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) / (stderrs[i] * stderrs[j]);
-      row.push_back(c);
-      if (j < i && std::abs(c) > 0.9)
-        warnings.push_back(spec.fit[i] + " and " + spec.fit[j] + " trade off (correlation " + number_text(std::round(c * 100) / 100) +
-                           "): the data pin down a combination of them better than either");
-    }
-    correlation.push_back(row);
-  }
 
   // Seed scatter at the optimum beside the experimental scatter, per experiment.
   std::vector<std::int64_t> best_ids;
@@ -533,11 +337,11 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   if (joint) out["experiments"] = ids;
   out["parameters"] = parameters;
   out["fitted"] = spec.fit;
-  out["correlation"] = {{"names", spec.fit}, {"matrix", correlation}};
+  out["correlation"] = {{"names", spec.fit}, {"matrix", uncertainty.correlation}};
   out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by central differences with steps of " +
                               number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
                               number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds; stderr_unlimited_seeds: the same with the simulated means exact (each residual's scale sd sqrt(1/n) instead of sd sqrt(1/n + 1/K)), the floor that the measured repetitions set";
-  out["warnings"] = warnings;
+  out["warnings"] = uncertainty.warnings;
   out["objective"] = chi2;
   out["chi2_per_dof"] = chi2 / dof;
   out["residuals"] = residual_json;
@@ -583,51 +387,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
 
 SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec) {
-  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters);
-  return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
-}
-
-SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
-                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds,
-                             const std::function<void(const std::string&)>& finished) {
-  FitSpec spec;
-  spec.seeds = static_cast<int>(pairs.size());
-  spec.run = run;
-  spec.parallel_seeds = parallel_seeds;
-  SeedEvaluator::Point point = SeedEvaluator(database, experiment, spec).evaluate(parameters, pairs, finished);
-  return {std::move(point.runs), std::move(point.run_ids), point.simulated, point.reused};
-}
-
-ModelParameters parameters_from_fit_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file.string() + ": cannot be read (expected a fit result file)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(file.string() + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!j.contains("parameters") || !j["parameters"].is_object())
-    throw std::invalid_argument(file.string() + ": field 'parameters' missing; expected a fit result file");
-  nlohmann::json flat = nlohmann::json::object();
-  for (const auto& [key, value] : j["parameters"].items()) {
-    if (value.is_object()) {
-      if (!value.contains("value")) throw std::invalid_argument(file.string() + ": field 'parameters." + key + ".value' missing");
-      flat[key] = value["value"];
-    } else {
-      flat[key] = value;
-    }
-  }
-  ModelParameters p;
-  try {
-    p = parameters_from_json(flat, file.string() + ": field 'parameters'");
-    p.validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    throw std::invalid_argument((what.rfind(file.string(), 0) == 0 ? what : file.string() + ": " + what) +
-                                " (a parameter file from another model?)");
-  }
-  return p;
+  return SeedEvaluator(database, experiment, spec).evaluate(parameters);
 }
 
 }  // namespace ugm

@@ -13,14 +13,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calib/fit_file.hpp"
+#include "calib/fit_uncertainty.hpp"
 #include "calib/objective.hpp"
+#include "calib/seed_runs.hpp"
 #include "io/simulation.hpp"
 
 namespace ugm {
 
-struct Bounds {
-  double lower, upper;
-};
 // The search bounds the registry's parameter table declares (E 5-150 GPa, sigma_w 50-1000 MPa, Cw
 // 0.02-1, ...); throws on a name nothing declares. Every parameter of the chosen model may be fitted.
 Bounds default_bounds(const std::string& name);
@@ -83,25 +83,9 @@ void check_fit_experiments(const std::vector<Experiment>& experiments);
 // The experiments' ids joined by "_and_": a joint fit's study and result name.
 std::string fit_name_of(const std::vector<Experiment>& experiments);
 
-// The K seed pairs (k, k), k = 1..K, of one parameter point: the fit's common random numbers,
-// simulated in parallel threads (each with its own database connection) or reused when recorded.
-struct SeedRuns {
-  std::vector<RunResult> runs;
-  std::vector<std::int64_t> run_ids;
-  int simulated = 0, reused = 0;
-};
+// The K seed pairs (k, k), k = 1..K, of one parameter point (calib/seed_runs.hpp): the fit's
+// common random numbers, with the fit's run options and parallel seeds.
 SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec);
-// Any list of (packing, strength) seed pairs, the same way (validation and scatter studies).
-struct SeedPair {
-  std::uint64_t packing, strength;
-};
-SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
-                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0,
-                             const std::function<void(const std::string&)>& finished = {});  // a line per landed run
-
-// Reads a fit result file (or any file with a `parameters` object of the same form) into model
-// parameters; refuses a file from another model (weakening or fragment variant, or parameter set).
-ModelParameters parameters_from_fit_file(const std::filesystem::path& file);
 
 }  // namespace ugm

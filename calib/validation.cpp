@@ -1,11 +1,11 @@
 #include "calib/validation.hpp"
 
+#include "calib/fit_file.hpp"
 #include "calib/run_database.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <numeric>
 #include <stdexcept>
 
@@ -51,38 +51,6 @@ Metrics mean_metrics(const std::vector<RunResult>& runs) {
 }
 
 }  // namespace
-
-ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file) {
-  parameters_from_fit_file(file);  // refuses a file of another model first
-  std::ifstream in(file);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  ParameterUncertainty u;
-  for (const auto& [name, p] : j["parameters"].items()) {
-    if (!p.is_object() || !p.value("fitted", false)) continue;
-    if (p.contains("stderr") && p["stderr"].is_number()) {
-      u.names.push_back(name);
-      u.stderrs.push_back(p["stderr"].get<double>());
-    } else {
-      u.not_propagated.push_back(name);
-    }
-  }
-  const auto n = static_cast<Eigen::Index>(u.names.size());
-  u.covariance = Eigen::MatrixXd::Zero(n, n);
-  std::vector<std::string> corr_names;
-  if (j.contains("correlation") && j["correlation"].contains("names")) corr_names = j["correlation"]["names"].get<std::vector<std::string>>();
-  for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = 0; b < n; ++b) {
-      double rho = a == b ? 1.0 : 0.0;
-      const auto ia = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(a)]);
-      const auto ib = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(b)]);
-      if (a != b && ia != corr_names.end() && ib != corr_names.end()) {
-        const auto& cell = j["correlation"]["matrix"][static_cast<std::size_t>(ia - corr_names.begin())][static_cast<std::size_t>(ib - corr_names.begin())];
-        if (cell.is_number()) rho = cell.get<double>();
-      }
-      u.covariance(a, b) = rho * u.stderrs[static_cast<std::size_t>(a)] * u.stderrs[static_cast<std::size_t>(b)];
-    }
-  return u;
-}
 
 void ValidationSpec::validate() const {
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per experiment");

@@ -13,19 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/calibration.hpp"
+#include "calib/fit_file.hpp"
 #include "io/experiment.hpp"
 
 namespace ugm {
-
-// The fitted, identifiable parameters of a fit file with their covariance (from stderr and the
-// correlation matrix). Parameters without an interval are listed in `not_propagated`.
-struct ParameterUncertainty {
-  std::vector<std::string> names;
-  std::vector<double> stderrs;
-  Eigen::MatrixXd covariance;
-  std::vector<std::string> not_propagated;
-};
-ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file);
 
 struct ValidationSpec {
   int seeds = 4;                 // K seed pairs (k, k), as in the fit

@@ -1,0 +1,78 @@
+#include "calib/fit_file.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "io/model_parameters_json.hpp"
+
+namespace ugm {
+
+ModelParameters parameters_from_fit_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot be read (expected a fit result file)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(file.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.contains("parameters") || !j["parameters"].is_object())
+    throw std::invalid_argument(file.string() + ": field 'parameters' missing; expected a fit result file");
+  nlohmann::json flat = nlohmann::json::object();
+  for (const auto& [key, value] : j["parameters"].items()) {
+    if (value.is_object()) {
+      if (!value.contains("value")) throw std::invalid_argument(file.string() + ": field 'parameters." + key + ".value' missing");
+      flat[key] = value["value"];
+    } else {
+      flat[key] = value;
+    }
+  }
+  ModelParameters p;
+  try {
+    p = parameters_from_json(flat, file.string() + ": field 'parameters'");
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    throw std::invalid_argument((what.rfind(file.string(), 0) == 0 ? what : file.string() + ": " + what) +
+                                " (a parameter file from another model?)");
+  }
+  return p;
+}
+
+
+ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file) {
+  parameters_from_fit_file(file);  // refuses a file of another model first
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ParameterUncertainty u;
+  for (const auto& [name, p] : j["parameters"].items()) {
+    if (!p.is_object() || !p.value("fitted", false)) continue;
+    if (p.contains("stderr") && p["stderr"].is_number()) {
+      u.names.push_back(name);
+      u.stderrs.push_back(p["stderr"].get<double>());
+    } else {
+      u.not_propagated.push_back(name);
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(u.names.size());
+  u.covariance = Eigen::MatrixXd::Zero(n, n);
+  std::vector<std::string> corr_names;
+  if (j.contains("correlation") && j["correlation"].contains("names")) corr_names = j["correlation"]["names"].get<std::vector<std::string>>();
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      double rho = a == b ? 1.0 : 0.0;
+      const auto ia = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(a)]);
+      const auto ib = std::find(corr_names.begin(), corr_names.end(), u.names[static_cast<std::size_t>(b)]);
+      if (a != b && ia != corr_names.end() && ib != corr_names.end()) {
+        const auto& cell = j["correlation"]["matrix"][static_cast<std::size_t>(ia - corr_names.begin())][static_cast<std::size_t>(ib - corr_names.begin())];
+        if (cell.is_number()) rho = cell.get<double>();
+      }
+      u.covariance(a, b) = rho * u.stderrs[static_cast<std::size_t>(a)] * u.stderrs[static_cast<std::size_t>(b)];
+    }
+  return u;
+}
+
+}  // namespace ugm

@@ -1,0 +1,30 @@
+#pragma once
+// Reading a fit result file (fit_*.json, README "fit result file"): its parameters as a model to
+// simulate, and its fitted parameters' covariance for what validation and diagnosis propagate. A
+// file from another model (variant or parameter set) is refused by name. `fit` writes the file.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/model_parameters.hpp"
+
+namespace ugm {
+
+// Reads a fit result file (or any file with a `parameters` object of the same form) into model
+// parameters; refuses a file from another model (weakening or fragment variant, or parameter set).
+ModelParameters parameters_from_fit_file(const std::filesystem::path& file);
+
+// The fitted, identifiable parameters of a fit file with their covariance (from stderr and the
+// correlation matrix). Parameters without an interval are listed in `not_propagated`.
+struct ParameterUncertainty {
+  std::vector<std::string> names;
+  std::vector<double> stderrs;
+  Eigen::MatrixXd covariance;
+  std::vector<std::string> not_propagated;
+};
+ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file);
+
+}  // namespace ugm
