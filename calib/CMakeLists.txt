@@ -15,6 +15,7 @@ add_library(ugm_calib
   box_search.cpp
   fit_uncertainty.cpp
   fit_file.cpp
+  score_test.cpp
   calibration.cpp
   paper_procedure.cpp
   validation.cpp
