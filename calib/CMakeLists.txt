@@ -16,6 +16,7 @@ add_library(ugm_calib
   fit_uncertainty.cpp
   fit_file.cpp
   score_test.cpp
+  misfit_signature.cpp
   calibration.cpp
   paper_procedure.cpp
   validation.cpp
