@@ -11,6 +11,7 @@ add_library(ugm_calib
   recorded_simulation.cpp
   run_queries.cpp
   objective.cpp
+  joint_objective.cpp
   seed_runs.cpp
   box_search.cpp
   fit_uncertainty.cpp

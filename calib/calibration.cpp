@@ -15,6 +15,7 @@
 #include <numeric>
 
 #include "calib/instrument_reading.hpp"
+#include "calib/joint_objective.hpp"
 #include "calib/box_search.hpp"
 #include "calib/fit_uncertainty.hpp"
 #include "calib/measured_band.hpp"
@@ -35,29 +36,6 @@ BoxSearchOptions search_options_of(const FitSpec& spec) {
 Bounds bounds_of(const FitSpec& spec, const std::string& name) {
   const auto it = spec.bounds.find(name);
   return it == spec.bounds.end() ? default_bounds(name) : it->second;
-}
-
-// The K seeds (k, k) of one parameter point of one experiment: the fit's common random numbers.
-class SeedEvaluator {
- public:
-  SeedEvaluator(std::filesystem::path db, const Experiment& e, const FitSpec& spec) : db_(std::move(db)), experiment_(e), spec_(spec) {}
-  using Point = SeedRuns;
-  Point evaluate(const ModelParameters& p) const {
-    return simulate_seed_pairs(db_, experiment_, p, fit_seed_pairs(spec_.seeds), spec_.run, spec_.parallel_seeds);
-  }
-
- private:
-  std::filesystem::path db_;
-  const Experiment& experiment_;
-  const FitSpec& spec_;
-};
-
-// A point's identity for the memo: every fittable value and whether contacts may fail.
-std::vector<double> memo_key(const ModelParameters& p) {
-  std::vector<double> key;
-  for (const auto& d : p.declarations()) key.push_back(p.value(d.name));
-  key.push_back(p.breakage ? 1.0 : 0.0);
-  return key;
 }
 
 }  // namespace
@@ -125,10 +103,8 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   check_fit_experiments(experiments);
   const std::size_t n_exp = experiments.size();
   const bool joint = n_exp > 1;
-  std::vector<MeasuredTargets> targets;
   // The record as the start point's instrument reads it (its parameters are not fitted: below).
-  for (const Experiment& e : experiments)
-    targets.push_back(measured_targets(as_read_by(e, spec.start), spec.objective, static_cast<std::size_t>(spec.seeds)));
+  JointObjective objective(database, experiments, spec.objective, spec.start, spec.seeds, spec.run, spec.parallel_seeds);
   const std::string fit_name = fit_name_of(experiments);
   const auto start_time = std::chrono::steady_clock::now();
   const std::size_t n = spec.fit.size();
@@ -151,48 +127,25 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   RunDatabase db(database);
   const std::int64_t study = db.begin_study("calibration", fit_name, arguments);
 
-  // One evaluator per experiment; the same K seed pairs (common random numbers) in each.
-  std::vector<SeedEvaluator> evaluators;
-  evaluators.reserve(n_exp);
-  for (const Experiment& e : experiments) evaluators.emplace_back(database, e, spec);
   FitResult result;
-  struct Evaluated {
-    Residuals residuals;                       // every experiment's, one after the other
-    std::vector<SeedEvaluator::Point> points;  // per experiment
-  };
-  // A joint fit names each residual after its experiment; one experiment keeps the plain names.
-  auto append = [&](Residuals& all, const Residuals& part, std::size_t e) {
-    for (std::size_t k = 0; k < part.values.size(); ++k) {
-      all.values.push_back(part.values[k]);
-      all.names.push_back(joint ? experiments[e].id + ": " + part.names[k] : part.names[k]);
-      all.repetitions.push_back(part.repetitions[k]);
-    }
-  };
-  std::map<std::vector<double>, Evaluated> memo;
   double best_objective = HUGE_VAL;
   std::vector<double> best_x;
   std::string stage = "local";
   std::vector<std::int64_t> all_runs;
 
-  // pool_seed_scatter: the start point's seeds, simulated first, give each experiment the seed
-  // scatter pooled into its residual scales.
-  auto evaluate = [&](const ModelParameters& p, const std::string& role, bool pool_seed_scatter = false) -> const Evaluated& {
-    const std::vector<double> key = memo_key(p);
-    if (auto it = memo.find(key); it != memo.end()) return it->second;
-    Evaluated out;
-    for (std::size_t e = 0; e < n_exp; ++e) {
-      SeedEvaluator::Point point = evaluators[e].evaluate(p);
-      result.runs_simulated += point.simulated;
-      result.runs_reused += point.reused;
-      for (std::int64_t id : point.run_ids) {
-        db.link_study_run(study, id, role);
-        all_runs.push_back(id);
-      }
-      if (pool_seed_scatter) pool_with_seed_scatter(targets[e], spec.objective, point.runs);
-      append(out.residuals, residuals(targets[e], spec.objective, point.runs), e);
-      out.points.push_back(std::move(point));
-    }
-    return memo.emplace(key, std::move(out)).first->second;
+  // Every point's runs are linked to the study under their role, once (the objective memoises).
+  auto evaluate = [&](const ModelParameters& p, const std::string& role, bool pool_seed_scatter = false) -> const JointObjective::Point& {
+    return objective.evaluate(
+        p,
+        [&](const SeedRuns& runs) {
+          result.runs_simulated += runs.simulated;
+          result.runs_reused += runs.reused;
+          for (std::int64_t id : runs.run_ids) {
+            db.link_study_run(study, id, role);
+            all_runs.push_back(id);
+          }
+        },
+        pool_seed_scatter);
   };
 
   best_objective = evaluate(spec.start, "start", /*pool_seed_scatter=*/true).residuals.sum_of_squares();
@@ -201,7 +154,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
     x[i] = (spec.start.value(spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
   best_x = x;  // the start point stands until a search finds better (or when max_evals is 0)
   try {
-    auto objective = [&](const std::vector<double>& at, const std::string& stage_now) {
+    auto objective_at = [&](const std::vector<double>& at, const std::string& stage_now) {
       const ModelParameters p = to_parameters(at);
       ++result.evaluations;
       stage = stage_now;
@@ -220,7 +173,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
       }
       return value;
     };
-    minimise_in_unit_box(objective, x, best_objective, search_options_of(spec));
+    minimise_in_unit_box(objective_at, x, best_objective, search_options_of(spec));
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", error.what()}});
     throw;
@@ -228,7 +181,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
 
   // The answer and its uncertainty: central differences of the residuals around the optimum.
   const ModelParameters best = to_parameters(best_x);
-  const Evaluated& at_best = evaluate(best, "optimum");
+  const JointObjective::Point& at_best = evaluate(best, "optimum");
   const Eigen::Index m_res = static_cast<Eigen::Index>(at_best.residuals.values.size());
   Eigen::MatrixXd J(m_res, static_cast<Eigen::Index>(n));
   std::vector<double> steps(n);
@@ -261,7 +214,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   // Student t: the residual scales are estimated from n + K - 2 degrees of freedom, not known (in a
   // joint fit each experiment's scales from its own; the fewest set the quantile).
   double scale_dof = HUGE_VAL;
-  for (const MeasuredTargets& t : targets) scale_dof = std::min(scale_dof, t.degrees_of_freedom());
+  for (const MeasuredTargets& t : objective.targets()) scale_dof = std::min(scale_dof, t.degrees_of_freedom());
   const double t_quantile = gsl_cdf_tdist_Pinv(0.975, scale_dof);
   std::vector<FittedParameter> fitted;
   for (std::size_t i = 0; i < n; ++i) fitted.push_back({spec.fit[i], best.value(spec.fit[i]), bounds[i], steps[i]});
@@ -294,8 +247,8 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   std::vector<std::int64_t> best_ids;
   std::vector<nlohmann::ordered_json> by_experiment;
   for (std::size_t e = 0; e < n_exp; ++e) {
-    const SeedEvaluator::Point& point = at_best.points[e];
-    const MeasuredTargets& t = targets[e];
+    const SeedRuns& point = at_best.runs[e];
+    const MeasuredTargets& t = objective.targets()[e];
     std::vector<double> bg_seeds;
     for (const RunResult& r : point.runs) bg_seeds.push_back(r.bg_percent);
     const BgSpread bg_at_optimum = bg_spread(bg_seeds);
@@ -387,7 +340,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
 
 SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec) {
-  return SeedEvaluator(database, experiment, spec).evaluate(parameters);
+  return simulate_seed_pairs(database, experiment, parameters, fit_seed_pairs(spec.seeds), spec.run, spec.parallel_seeds);
 }
 
 }  // namespace ugm

@@ -1,0 +1,42 @@
+#include "calib/joint_objective.hpp"
+
+#include "calib/instrument_reading.hpp"
+
+namespace ugm {
+
+std::vector<double> memo_key(const ModelParameters& p) {
+  std::vector<double> key;
+  for (const auto& d : p.declarations()) key.push_back(p.value(d.name));
+  key.push_back(p.breakage ? 1.0 : 0.0);
+  return key;
+}
+
+JointObjective::JointObjective(std::filesystem::path database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
+                               const ModelParameters& reading, int seeds, RunOptions run, int parallel_seeds)
+    : database_(std::move(database)), experiments_(experiments), objective_(objective), seeds_(seeds), run_(std::move(run)),
+      parallel_seeds_(parallel_seeds) {
+  for (const Experiment& e : experiments_) targets_.push_back(measured_targets(as_read_by(e, reading), objective_, static_cast<std::size_t>(seeds_)));
+}
+
+const JointObjective::Point& JointObjective::evaluate(const ModelParameters& p, const std::function<void(const SeedRuns&)>& landed,
+                                                      bool pool_seed_scatter) {
+  const std::vector<double> key = memo_key(p);
+  if (auto it = memo_.find(key); it != memo_.end()) return it->second;
+  const bool joint = experiments_.size() > 1;
+  Point out;
+  for (std::size_t e = 0; e < experiments_.size(); ++e) {
+    SeedRuns runs = simulate_seed_pairs(database_, experiments_[e], p, fit_seed_pairs(seeds_), run_, parallel_seeds_);
+    if (landed) landed(runs);
+    if (pool_seed_scatter) pool_with_seed_scatter(targets_[e], objective_, runs.runs);
+    const Residuals part = residuals(targets_[e], objective_, runs.runs);
+    for (std::size_t k = 0; k < part.values.size(); ++k) {
+      out.residuals.values.push_back(part.values[k]);
+      out.residuals.names.push_back(joint ? experiments_[e].id + ": " + part.names[k] : part.names[k]);
+      out.residuals.repetitions.push_back(part.repetitions[k]);
+    }
+    out.runs.push_back(std::move(runs));
+  }
+  return memo_.emplace(key, std::move(out)).first->second;
+}
+
+}  // namespace ugm

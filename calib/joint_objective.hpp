@@ -1,0 +1,56 @@
+#pragma once
+// The objective of a fit over one or more experiments: at a parameter point, K seed pairs (k, k) of
+// each experiment (common random numbers, reused from the run database when recorded), and every
+// experiment's scaled residuals one after the other (calib/objective.hpp). Memoised by parameter
+// point, so a search, its Jacobian and a diagnosis's screening that meet the same point pay once.
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "calib/objective.hpp"
+#include "calib/seed_runs.hpp"
+#include "io/experiment.hpp"
+#include "io/simulation.hpp"
+
+namespace ugm {
+
+class JointObjective {
+ public:
+  struct Point {
+    Residuals residuals;          // every experiment's, one after the other
+    std::vector<SeedRuns> runs;   // per experiment, in the order given
+  };
+
+  // Each record is read as `reading`'s instrument reads it (instrument parameters are not fitted).
+  // With several experiments each residual is named "ID: ..."; with one, plainly.
+  JointObjective(std::filesystem::path database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
+                 const ModelParameters& reading, int seeds, RunOptions run, int parallel_seeds);
+
+  // pool_seed_scatter: this point's seeds give each experiment the seed scatter pooled into its
+  // residual scales from now on (the fit does it once, at its start point, before anything else).
+  // `landed` hears of each experiment's runs when they were not yet memoised (to link them to a study).
+  const Point& evaluate(const ModelParameters& p, const std::function<void(const SeedRuns&)>& landed = {}, bool pool_seed_scatter = false);
+
+  const std::vector<Experiment>& experiments() const { return experiments_; }
+  const std::vector<MeasuredTargets>& targets() const { return targets_; }
+  const ObjectiveSpec& objective() const { return objective_; }
+  int seeds() const { return seeds_; }
+
+ private:
+  std::filesystem::path database_;
+  std::vector<Experiment> experiments_;
+  ObjectiveSpec objective_;
+  std::vector<MeasuredTargets> targets_;
+  int seeds_;
+  RunOptions run_;
+  int parallel_seeds_;
+  std::map<std::vector<double>, Point> memo_;
+};
+
+// A point's identity for the memo: every declared parameter's value and whether contacts may fail.
+std::vector<double> memo_key(const ModelParameters& p);
+
+}  // namespace ugm
