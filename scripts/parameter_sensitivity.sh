@@ -9,11 +9,13 @@
 #        e.g. scripts/parameter_sensitivity.sh single_35kN 8 E_GPa=33.75 E_GPa=56.25 cw=0.1 cw=1
 #        (the base: the paper's Table 3; single size about 2 s a run on one core once packed)
 # environment: UGMCALIB (the binary, default build/apps/ugmcalib), UGMCALIB_DB (run database,
-#        default ugmcalib-runs.sqlite); runs already recorded there are reused.
+#        default ugmcalib-runs.sqlite; runs already recorded there are reused), UGMCALIB_CACHE
+#        (packing cache, default .ugmcalib-cache). EXPERIMENT: an id under experiments/ or a folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
 db=${UGMCALIB_DB:-ugmcalib-runs.sqlite}
+cache=${UGMCALIB_CACHE:-.ugmcalib-cache}
 [ $# -ge 3 ] || { echo "usage: $0 EXPERIMENT SEEDS NAME=VALUE [NAME=VALUE ...]" >&2; exit 2; }
 experiment=$1 seeds=$2
 shift 2
@@ -28,7 +30,7 @@ run() {  # seed, then simulate options; prints "u_mm bg_percent n_fractured"
   local k=$1
   shift
   local json
-  json=$("$ugm" simulate --experiment "$experiment" --packing-seed "$k" --strength-seed "$k" --threads 1 --db "$db" --quiet --json "$@")
+  json=$("$ugm" simulate --experiment "$experiment" --packing-seed "$k" --strength-seed "$k" --threads 1 --db "$db" --cache "$cache" --quiet --json "$@")
   echo "$(field max_compression_mm <<<"$json") $(field bg_percent <<<"$json") $(field n_fractured <<<"$json")"
 }
 

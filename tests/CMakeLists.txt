@@ -237,3 +237,5 @@ add_test(NAME cli.report_reproduction_rejects_other_model
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES ENVIRONMENT "${test_environment}")
+add_test(NAME scripts.parameter_sensitivity
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/parameter_sensitivity_test.sh ${cli} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/experiments/mini_crush ${CMAKE_CURRENT_BINARY_DIR}/sensitivity_work)
