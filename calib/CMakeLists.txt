@@ -18,6 +18,7 @@ add_library(ugm_calib
   fit_file.cpp
   score_test.cpp
   misfit_signature.cpp
+  candidate_screening.cpp
   calibration.cpp
   paper_procedure.cpp
   validation.cpp

@@ -32,7 +32,7 @@ ScoreTest score_test(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const E
   const double score = s_perp.dot(r);
   t.statistic = score * score / t.information;
   t.p_value = gsl_cdf_chisq_Q(t.statistic, 1.0);
-  t.step = score / t.information;
+  t.step = -score / t.information;
   t.step_stderr = 1.0 / std::sqrt(t.information);
   return t;
 }

@@ -21,8 +21,9 @@ struct ScoreTest {
   double p_value = 1.0;         // P(chi2_1 > LM)
   double information = 0.0;     // s_perp^T s_perp: how much of the candidate the base cannot absorb
   double absorbed_share = 0.0;  // 1 - |s_perp|^2 / |s|^2 (1: indistinguishable from a base refit)
-  // The candidate's parameter that one Gauss-Newton step from the base would give, delta = s_perp^T r /
-  // s_perp^T s_perp away from its base value, with its standard error 1 / sqrt(information).
+  // The change of the candidate's parameter that one Gauss-Newton step from the base would make,
+  // delta = -s_perp^T r / s_perp^T s_perp (r is simulated minus measured, s its derivative), with
+  // its standard error 1 / sqrt(information).
   double step = 0.0, step_stderr = 0.0;
 };
 

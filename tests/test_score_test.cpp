@@ -16,7 +16,7 @@ TEST_CASE("score test: closed forms without and with base parameters to project 
   const ugm::ScoreTest alone = ugm::score_test(r, Eigen::MatrixXd(3, 0), s);
   CHECK(alone.statistic == Approx(9.0));
   CHECK(alone.p_value == Approx(0.0026998).epsilon(1e-4));
-  CHECK(alone.step == Approx(3.0));
+  CHECK(alone.step == Approx(-3.0));  // the simulation reads 3 too high: lower the parameter by 3
   CHECK(alone.step_stderr == Approx(1.0));
   CHECK(alone.absorbed_share == 0.0);
 

@@ -1,0 +1,50 @@
+#pragma once
+// Screening the candidate extensions of the model at a fit, without fitting any (issue 16 item 2):
+// for each candidate, the sensitivity of the whole residual vector to its parameter at its base
+// value (common random numbers: the objective's seeds; central differences where the parameter may
+// move both ways), the sensitivity to the fitted base parameters likewise, and Rao's score statistic
+// with the base directions projected out (calib/score_test.hpp); p-values Holm-adjusted across the
+// candidates. Every run goes through the objective, so recorded runs are reused.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/joint_objective.hpp"
+#include "calib/score_test.hpp"
+#include "core/model_parameters.hpp"
+
+namespace ugm {
+
+struct Candidate {
+  std::string role, variant, parameter;  // e.g. weakening, size-dependent, beta; the base variant for a base parameter (mu_wall)
+  double step = 0.0;                     // the finite-difference step of its parameter
+  std::string label() const;             // "weakening size-dependent: beta"
+};
+
+// Each variant's own parameters, and the base parameters that are not fitted and could be (mu_wall),
+// with a step of 5 % of the parameter's search range (1 for a whole number, towards the inside at a
+// physical bound). Instrument parameters are left out: they change the record, not the simulation,
+// and are screened by re-reading it (not yet).
+std::vector<Candidate> builtin_candidates(const ModelParameters& fit, const std::vector<std::string>& fitted);
+
+struct CandidateScore {
+  Candidate candidate;
+  ScoreTest test;
+  double p_holm = 1.0;
+  bool flagged() const { return p_holm < 0.05; }
+};
+
+struct Screening {
+  std::vector<CandidateScore> scores;  // in the order of the candidates
+  int base_points = 0, candidate_points = 0;  // parameter points evaluated (each K seeds per experiment)
+  nlohmann::ordered_json to_json() const;
+};
+
+// fit: the base model at the fitted values; fitted: the names the fit fitted (their directions are
+// projected out); jacobian_step_relative: as the fit's (so its Jacobian points are reused).
+Screening screen_candidates(JointObjective& objective, const ModelParameters& fit, const std::vector<std::string>& fitted,
+                            const std::vector<Candidate>& candidates, double jacobian_step_relative = 0.10);
+
+}  // namespace ugm
