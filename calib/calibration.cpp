@@ -9,9 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <exception>
-#include <map>
 #include <numeric>
 
 #include "calib/instrument_reading.hpp"
@@ -39,6 +37,10 @@ Bounds bounds_of(const FitSpec& spec, const std::string& name) {
 }
 
 }  // namespace
+
+double jacobian_step(double value, const Bounds& bounds, double relative) {
+  return relative * std::max(std::abs(value), 0.05 * (bounds.upper - bounds.lower));
+}
 
 Bounds default_bounds(const std::string& name) {
   const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
@@ -188,7 +190,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   stage = "jacobian";
   for (std::size_t i = 0; i < n; ++i) {
     const double value = best.value(spec.fit[i]);
-    double h = spec.jacobian_step_relative * std::max(std::abs(value), 0.05 * (bounds[i].upper - bounds[i].lower));
+    const double h = jacobian_step(value, bounds[i], spec.jacobian_step_relative);
     ModelParameters plus = best, minus = best;
     double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
     plus.set(spec.fit[i], hi);
@@ -303,7 +305,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   out["runs_simulated"] = result.runs_simulated;
   out["runs_reused"] = result.runs_reused;
   out["seeds"] = {{"count", spec.seeds}, {"packing", nlohmann::ordered_json::array()}, {"strength", nlohmann::ordered_json::array()}};
-  for (int k = 1; k <= spec.seeds; ++k) out["seeds"]["packing"].push_back(k), out["seeds"]["strength"].push_back(k);
+  for (const SeedPair& pair : fit_seed_pairs(spec.seeds)) out["seeds"]["packing"].push_back(pair.packing), out["seeds"]["strength"].push_back(pair.strength);
   // One experiment: its scatter and measurements at the top level (as ever); several: one block each.
   if (!joint) out["seed_scatter_at_optimum"] = by_experiment[0]["seed_scatter_at_optimum"];
   out["algorithm"] = spec.global ? spec.global_algorithm + " then " + spec.algorithm : spec.algorithm;

@@ -25,6 +25,11 @@ namespace ugm {
 // 0.02-1, ...); throws on a name nothing declares. Every parameter of the chosen model may be fitted.
 Bounds default_bounds(const std::string& name);
 
+// The central-difference step of a parameter at `value`: `relative` of the value, or of 5 % of its
+// bounds' width near zero (well above the seed noise). The fit's Jacobian and the screening's base
+// directions use it, so the screening at a fit reuses the fit's Jacobian runs.
+double jacobian_step(double value, const Bounds& bounds, double relative);
+
 struct FitSpec {
   std::vector<std::string> fit;            // names of the fitted parameters
   ModelParameters start;                   // start point of the fitted ones, values of the others

@@ -81,9 +81,7 @@ Screening screen_candidates(JointObjective& objective, const ModelParameters& fi
   out.base_points = 1;
   Eigen::MatrixXd J(r.size(), static_cast<Eigen::Index>(fitted.size()));
   for (std::size_t i = 0; i < fitted.size(); ++i) {
-    const double value = fit.value(fitted[i]);
-    const Bounds b = default_bounds(fitted[i]);
-    const double h = jacobian_step_relative * std::max(std::abs(value), 0.05 * (b.upper - b.lower));
+    const double h = jacobian_step(fit.value(fitted[i]), default_bounds(fitted[i]), jacobian_step_relative);
     J.col(static_cast<Eigen::Index>(i)) = sensitivity(objective, fit, fitted[i], h, out.base_points);
   }
   std::vector<double> p;

@@ -1,6 +1,7 @@
 #include "calib/misfit_signature.hpp"
 
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -8,24 +9,11 @@
 #include <functional>
 #include <stdexcept>
 
-#include "calib/measured_band.hpp"
 #include "calib/score_test.hpp"
 #include "core/number_text.hpp"
 #include "core/units.hpp"
 
 namespace ugm {
-
-namespace {
-
-double mean_of(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / double(v.size());
-}
-
-double sd_of(const std::vector<double>& v) { return bg_spread(v).stddev_percent; }  // the sample sd, any unit
-
-}  // namespace
 
 std::vector<std::string> MisfitSignature::beyond_noise() const {
   std::vector<std::string> names;
@@ -100,15 +88,15 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
                  double measured_sd, std::size_t n) {
     std::vector<double> sim;
     for (const RunResult& r : base) sim.push_back(value(r));
-    const double mean = mean_of(sim);
+    const double mean = gsl_stats_mean(sim.data(), 1, sim.size());
     Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(shifts.size()));
     for (std::size_t i = 0; i < shifts.size(); ++i) {
       std::vector<double> moved;
       for (const RunResult& r : shifts[i].runs) moved.push_back(value(r));
-      g(static_cast<Eigen::Index>(i)) = (mean_of(moved) - mean) / shifts[i].step;
+      g(static_cast<Eigen::Index>(i)) = (gsl_stats_mean(moved.data(), 1, moved.size()) - mean) / shifts[i].step;
     }
     // One seed has no scatter of its own: a specimen of the model then scatters as the measured ones do.
-    const double seed_sd = seed_scatter_known ? sd_of(sim) : measured_sd;
+    const double seed_sd = seed_scatter_known ? gsl_stats_sd(sim.data(), 1, sim.size()) : measured_sd;
     ObservableMisfit o;
     o.name = name;
     o.unit = unit;

@@ -126,8 +126,7 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
   }
   if (meas_peak.empty()) throw std::invalid_argument(experiment.id + ": no measured curve to validate against");
   const auto start = std::chrono::steady_clock::now();
-  std::vector<SeedPair> pairs;
-  for (int k = 1; k <= spec.seeds; ++k) pairs.push_back({static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(k)});
+  const std::vector<SeedPair> pairs = fit_seed_pairs(spec.seeds);
 
   ExperimentValidation out;
   if (progress) progress(experiment.id + ": " + std::to_string(spec.seeds) + " seeds at the fitted parameters");
