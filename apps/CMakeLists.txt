@@ -16,5 +16,6 @@ add_executable(ugmcalib
   command_runs.cpp
   command_fit.cpp
   command_validate.cpp
+  command_diagnose.cpp
   command_scatter.cpp)
 target_link_libraries(ugmcalib PRIVATE ugm_calib CLI11::CLI11 nlohmann_json::nlohmann_json)

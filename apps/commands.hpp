@@ -17,6 +17,7 @@ void add_experiments_command(CLI::App& app);
 void add_runs_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
+void add_diagnose_command(CLI::App& app);
 void add_scatter_command(CLI::App& app);
 void add_prepare_command(CLI::App& app);
 

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   ugm::apps::add_runs_command(app);
   ugm::apps::add_fit_command(app);
   ugm::apps::add_validate_command(app);
+  ugm::apps::add_diagnose_command(app);
   ugm::apps::add_scatter_command(app);
   try {
     app.parse(argc, argv);

@@ -59,6 +59,9 @@ void add_model_parameter_options(CLI::App& cmd, ModelParameters& p) {
   cmd.add_option("--weakening", p.weakening, "weakening after fracture: " + variant_list(registry.weakenings()))->capture_default_str();
   cmd.add_option("--fragments", p.fragments, "fragment model of the sieve analysis: " + variant_list(registry.fragment_models()))
       ->capture_default_str();
+  cmd.add_option("--instrument", p.instrument, "how the record was taken: " + variant_list(registry.instruments()) +
+                                               " (synth plants the instrument's error; a fit or validation reads the record through it)")
+      ->capture_default_str();
   cmd.add_flag("!--no-breakage", p.breakage, "no contact ever fails (E alone shapes the curve)");
 }
 

@@ -19,6 +19,9 @@ add_library(ugm_calib
   score_test.cpp
   misfit_signature.cpp
   candidate_screening.cpp
+  held_out_misfit.cpp
+  diagnosis_verdict.cpp
+  diagnosis.cpp
   calibration.cpp
   paper_procedure.cpp
   validation.cpp

@@ -2,6 +2,7 @@
 
 #include <nlopt.hpp>
 
+#include <exception>
 #include <map>
 #include <stdexcept>
 
@@ -38,16 +39,28 @@ BoxSearchResult minimise_in_unit_box(const std::function<double(const std::vecto
                                      const std::vector<double>& x_start, double f_start, const BoxSearchOptions& options) {
   options.validate();
   const unsigned n = static_cast<unsigned>(x_start.size());
-  BoxSearchResult out{x_start, f_start, 0};
+  BoxSearchResult out{x_start, f_start, 0, ""};
   std::string stage = "local";
+  // NLopt turns an exception from the objective into its generic failure; the objective's own
+  // error (a simulation that failed) is kept here and thrown as it was once the search has stopped.
+  std::exception_ptr objective_error;
   struct Thunk {
     std::function<double(const std::vector<double>&)> f;
   } thunk{[&](const std::vector<double>& x) {
     ++out.evaluations;
-    const double value = f(x, stage);
+    double value = 0.0;
+    try {
+      value = f(x, stage);
+    } catch (...) {
+      objective_error = std::current_exception();
+      throw nlopt::forced_stop();
+    }
     if (value < out.best_value) out.best_value = value, out.best_x = x;
     return value;
   }};
+  auto rethrow_objective_error = [&] {
+    if (objective_error) std::rethrow_exception(objective_error);
+  };
   auto call = [](const std::vector<double>& x, std::vector<double>&, void* data) { return static_cast<Thunk*>(data)->f(x); };
   std::vector<double> x = x_start;
   int local_evals = options.max_evals;
@@ -62,6 +75,9 @@ BoxSearchResult minimise_in_unit_box(const std::function<double(const std::vecto
     try {
       g.optimize(x, value);
     } catch (const nlopt::roundoff_limited&) {
+    } catch (const nlopt::forced_stop&) {
+      rethrow_objective_error();
+      throw;
     }
     x = out.best_x;
     local_evals = options.max_evals - out.evaluations;
@@ -79,7 +95,12 @@ BoxSearchResult minimise_in_unit_box(const std::function<double(const std::vecto
     try {
       local.optimize(x, value);
     } catch (const nlopt::roundoff_limited&) {
-      // the best point found so far stands
+      out.stopped_early = options.algorithm + " stopped on round-off";
+    } catch (const nlopt::forced_stop&) {
+      rethrow_objective_error();
+      throw;
+    } catch (const std::runtime_error& failure) {  // nlopt::failure: NLOPT_FAILURE, not a bad argument or memory
+      out.stopped_early = options.algorithm + " gave up (" + failure.what() + ", e.g. a cancelling denominator on a noisy objective)";
     }
   }
   return out;

@@ -134,6 +134,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   std::vector<double> best_x;
   std::string stage = "local";
   std::vector<std::int64_t> all_runs;
+  std::string stopped_early;
 
   // Every point's runs are linked to the study under their role, once (the objective memoises).
   auto evaluate = [&](const ModelParameters& p, const std::string& role, bool pool_seed_scatter = false) -> const JointObjective::Point& {
@@ -175,7 +176,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
       }
       return value;
     };
-    minimise_in_unit_box(objective_at, x, best_objective, search_options_of(spec));
+    stopped_early = minimise_in_unit_box(objective_at, x, best_objective, search_options_of(spec)).stopped_early;
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", error.what()}});
     throw;
@@ -297,6 +298,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
                               number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
                               number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds; stderr_unlimited_seeds: the same with the simulated means exact (each residual's scale sd sqrt(1/n) instead of sd sqrt(1/n + 1/K)), the floor that the measured repetitions set";
   out["warnings"] = uncertainty.warnings;
+  if (!stopped_early.empty()) out["warnings"].push_back("the search stopped before its tolerance: " + stopped_early + "; the best point found stands");
   out["objective"] = chi2;
   out["chi2_per_dof"] = chi2 / dof;
   out["residuals"] = residual_json;

@@ -13,8 +13,8 @@ namespace {
 
 Eigen::VectorXd as_vector(const Residuals& r) { return Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size())); }
 
-// The residuals' derivative in one parameter: central where both sides are valid, else one-sided.
-Eigen::VectorXd sensitivity(JointObjective& objective, const ModelParameters& at, const std::string& name, double step, int& points) {
+// The two points of a derivative in one parameter: central where both sides are valid, else one-sided.
+std::pair<ModelParameters, ModelParameters> difference_points(const ModelParameters& at, const std::string& name, double step) {
   const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
   const double value = at.value(name);
   ModelParameters plus = at, minus = at;
@@ -22,10 +22,27 @@ Eigen::VectorXd sensitivity(JointObjective& objective, const ModelParameters& at
   if (!up && !down) throw std::invalid_argument("screening: " + name + " = " + std::to_string(value) + " cannot move by " + std::to_string(step));
   plus.set(name, up ? value + step : value);
   minus.set(name, down ? value - step : value);
-  const Eigen::VectorXd rp = as_vector(objective.evaluate(plus).residuals);
-  const Eigen::VectorXd rm = as_vector(objective.evaluate(minus).residuals);
+  return {plus, minus};
+}
+
+using Landed = std::function<void(const SeedRuns&)>;
+
+Eigen::VectorXd sensitivity(JointObjective& objective, const ModelParameters& at, const std::string& name, double step, int& points,
+                            const Landed& landed) {
+  const auto [plus, minus] = difference_points(at, name, step);
+  const Eigen::VectorXd rp = as_vector(objective.evaluate(plus, landed).residuals);
+  const Eigen::VectorXd rm = as_vector(objective.evaluate(minus, landed).residuals);
   points += 2;
   return (rp - rm) / (plus.value(name) - minus.value(name));
+}
+
+// An instrument's parameter moves the record, not the runs: the fit's runs read twice.
+Eigen::VectorXd reading_sensitivity(const JointObjective& objective, const ModelParameters& fit, const Candidate& c, const Landed& landed) {
+  const auto [plus, minus] = difference_points(with_candidate_variant(fit, c), c.parameter, c.step);
+  JointObjective read_plus = objective.read_as(plus), read_minus = objective.read_as(minus);
+  const Eigen::VectorXd rp = as_vector(read_plus.evaluate(fit, landed, true).residuals);
+  const Eigen::VectorXd rm = as_vector(read_minus.evaluate(fit, landed, true).residuals);
+  return (rp - rm) / (plus.value(c.parameter) - minus.value(c.parameter));
 }
 
 }  // namespace
@@ -36,11 +53,9 @@ std::vector<Candidate> builtin_candidates(const ModelParameters& fit, const std:
   const ModelRegistry& registry = builtin_model_registry();
   std::vector<Candidate> out;
   auto step_of = [](const ParameterDeclaration& d) {
-    const bool whole = d.name == "max_fractures";  // a count: the next one
-    return whole ? 1.0 : 0.05 * (d.search_upper - d.search_lower);
+    return is_whole_number_parameter(d.name) ? 1.0 : 0.05 * (d.search_upper - d.search_lower);  // a count: the next one
   };
   for (ModelRole role : all_model_roles) {
-    if (role == ModelRole::instrument) continue;
     const std::string& base = registry.base_variant(role);
     for (const VariantInfo& v : registry.variants(role)) {
       if (v.name == base) continue;
@@ -56,13 +71,39 @@ std::vector<Candidate> builtin_candidates(const ModelParameters& fit, const std:
   return out;
 }
 
+ModelParameters with_candidate_variant(const ModelParameters& fit, const Candidate& c) {
+  ModelParameters at = fit;
+  if (c.role != "contact")
+    for (ModelRole role : all_model_roles)
+      if (role_name(role) == c.role) at.variant_of(role) = c.variant;
+  at.validate();
+  return at;
+}
+
+bool is_whole_number_parameter(const std::string& name) { return name == "max_fractures"; }
+
+std::vector<ModelParameters> screening_points(const ModelParameters& fit, const std::vector<std::string>& fitted,
+                                              const std::vector<Candidate>& candidates, double jacobian_step_relative) {
+  std::vector<ModelParameters> points{fit};
+  auto add_pair = [&](const ModelParameters& at, const std::string& name, double step) {
+    const auto [plus, minus] = difference_points(at, name, step);
+    points.push_back(plus);
+    points.push_back(minus);
+  };
+  for (const std::string& name : fitted) add_pair(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative));
+  for (const Candidate& c : candidates)
+    if (c.role != "instrument") add_pair(with_candidate_variant(fit, c), c.parameter, c.step);
+  return points;
+}
+
 nlohmann::ordered_json Screening::to_json() const {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const CandidateScore& s : scores)
     rows.push_back({{"candidate", s.candidate.label()}, {"role", s.candidate.role}, {"variant", s.candidate.variant},
                     {"parameter", s.candidate.parameter}, {"step", s.candidate.step}, {"statistic", s.test.statistic},
                     {"p_value", s.test.p_value}, {"p_holm", s.p_holm}, {"flagged", s.flagged()},
-                    {"absorbed_share", s.test.absorbed_share}, {"one_step_change", s.test.step}, {"one_step_stderr", s.test.step_stderr}});
+                    {"absorbed_share", s.test.absorbed_share}, {"one_step_change", s.test.step}, {"one_step_stderr", s.test.step_stderr},
+                    {"not_screened", s.not_screened.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.not_screened)}});
   return {{"rule", "Rao's score statistic LM = (s_perp . r)^2 / |s_perp|^2, s the residuals' sensitivity to the candidate's parameter at "
                    "its base value with the fitted parameters' directions projected out; chi-square 1 under the base model; Holm across "
                    "the candidates; flagged when the adjusted p < 0.05"},
@@ -72,36 +113,41 @@ nlohmann::ordered_json Screening::to_json() const {
 }
 
 Screening screen_candidates(JointObjective& objective, const ModelParameters& fit, const std::vector<std::string>& fitted,
-                            const std::vector<Candidate>& candidates, double jacobian_step_relative) {
+                            const std::vector<Candidate>& candidates, double jacobian_step_relative, const Landed& landed) {
   Screening out;
   // The residual scales pooled with the seed scatter at the fit, unless a fit pooled them already.
   bool pooled = true;
   for (const MeasuredTargets& t : objective.targets()) pooled = pooled && t.pooled;
-  const Eigen::VectorXd r = as_vector(objective.evaluate(fit, {}, !pooled).residuals);
+  const Residuals& at_fit = objective.evaluate(fit, landed, !pooled).residuals;
+  const Eigen::VectorXd r = as_vector(at_fit);
+  out.residual_names = at_fit.names;
   out.base_points = 1;
   Eigen::MatrixXd J(r.size(), static_cast<Eigen::Index>(fitted.size()));
   for (std::size_t i = 0; i < fitted.size(); ++i) {
     const double h = jacobian_step(fit.value(fitted[i]), default_bounds(fitted[i]), jacobian_step_relative);
-    J.col(static_cast<Eigen::Index>(i)) = sensitivity(objective, fit, fitted[i], h, out.base_points);
+    J.col(static_cast<Eigen::Index>(i)) = sensitivity(objective, fit, fitted[i], h, out.base_points, landed);
   }
   std::vector<double> p;
   for (const Candidate& c : candidates) {
-    ModelParameters at = fit;
-    if (c.role != "contact") {
-      for (ModelRole role : all_model_roles)
-        if (role_name(role) == c.role) at.variant_of(role) = c.variant;
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(r.size());
+    std::string not_screened;
+    try {
+      s = c.role == "instrument" ? reading_sensitivity(objective, fit, c, landed)
+                                 : sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed);
+    } catch (const std::runtime_error& failed) {  // a recorded failure of one of its runs
+      not_screened = failed.what();
     }
-    at.validate();  // the candidate's variant at its parameter's base value: the fit's model, bit for bit
-    Eigen::VectorXd s = sensitivity(objective, at, c.parameter, c.step, out.candidate_points);
     // A parameter that moves no residual by more than round-off over its step is not seen at all
     // (a fragment rule when the sieves are not among the residuals).
     if (s.norm() * c.step < 1e-9) s.setZero();
-    CandidateScore score{c, score_test(r, J, s)};
+    CandidateScore score{c, score_test(r, J, s), s, not_screened};
     p.push_back(score.test.p_value);
     out.scores.push_back(score);
   }
   const std::vector<double> adjusted = holm_adjusted(p);
   for (std::size_t i = 0; i < out.scores.size(); ++i) out.scores[i].p_holm = adjusted[i];
+  out.residuals = r;
+  out.base_directions = J;
   return out;
 }
 

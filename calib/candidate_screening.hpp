@@ -6,6 +6,7 @@
 // with the base directions projected out (calib/score_test.hpp); p-values Holm-adjusted across the
 // candidates. Every run goes through the objective, so recorded runs are reused.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,13 +26,27 @@ struct Candidate {
 
 // Each variant's own parameters, and the base parameters that are not fitted and could be (mu_wall),
 // with a step of 5 % of the parameter's search range (1 for a whole number, towards the inside at a
-// physical bound). Instrument parameters are left out: they change the record, not the simulation,
-// and are screened by re-reading it (not yet).
+// physical bound). An instrument's parameters change the record, not the simulation: they are
+// screened by re-reading the record at the fit's runs, which costs no simulation.
 std::vector<Candidate> builtin_candidates(const ModelParameters& fit, const std::vector<std::string>& fitted);
+
+// The fit's model with the candidate's variant chosen, its parameter at its base value: the fit's
+// model bit for bit (the variants' base-value property).
+ModelParameters with_candidate_variant(const ModelParameters& fit, const Candidate& candidate);
+bool is_whole_number_parameter(const std::string& name);  // max_fractures: a count
+
+// Every parameter point the screening simulates (the fit first), so a diagnosis can count the runs
+// and what is already recorded before it starts.
+std::vector<ModelParameters> screening_points(const ModelParameters& fit, const std::vector<std::string>& fitted,
+                                              const std::vector<Candidate>& candidates, double jacobian_step_relative = 0.10);
 
 struct CandidateScore {
   Candidate candidate;
   ScoreTest test;
+  Eigen::VectorXd sensitivity;  // d residuals / d parameter, before the projection
+  // Why the candidate could not be screened (a run of its points failed, e.g. not quasi-static):
+  // it then scores nothing and says so, and the other candidates are screened as ever.
+  std::string not_screened;
   double p_holm = 1.0;
   bool flagged() const { return p_holm < 0.05; }
 };
@@ -39,12 +54,17 @@ struct CandidateScore {
 struct Screening {
   std::vector<CandidateScore> scores;  // in the order of the candidates
   int base_points = 0, candidate_points = 0;  // parameter points evaluated (each K seeds per experiment)
+  Eigen::VectorXd residuals;                   // at the fit
+  Eigen::MatrixXd base_directions;             // d residuals / d fitted parameters
+  std::vector<std::string> residual_names;
   nlohmann::ordered_json to_json() const;
 };
 
 // fit: the base model at the fitted values; fitted: the names the fit fitted (their directions are
 // projected out); jacobian_step_relative: as the fit's (so its Jacobian points are reused).
+// `landed` hears of each point's runs that were not yet memoised (to count them and link them to a study).
 Screening screen_candidates(JointObjective& objective, const ModelParameters& fit, const std::vector<std::string>& fitted,
-                            const std::vector<Candidate>& candidates, double jacobian_step_relative = 0.10);
+                            const std::vector<Candidate>& candidates, double jacobian_step_relative = 0.10,
+                            const std::function<void(const SeedRuns&)>& landed = {});
 
 }  // namespace ugm

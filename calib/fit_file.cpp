@@ -75,4 +75,46 @@ ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::
   return u;
 }
 
+FitRecord fit_record_from_file(const std::filesystem::path& file) {
+  FitRecord r;
+  r.file = file;
+  r.parameters = parameters_from_fit_file(file);
+  r.uncertainty = parameter_uncertainty_from_fit_file(file);
+  std::ifstream in(file);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  auto field = [&](const char* key) -> const nlohmann::json& {
+    if (!j.contains(key)) throw std::invalid_argument(file.string() + ": field '" + key + "' missing; expected a fit result file");
+    return j[key];
+  };
+  const nlohmann::json& fitted = field("fitted");
+  if (!fitted.is_array() || fitted.empty())
+    throw std::invalid_argument(file.string() + ": field 'fitted': expected a non-empty list of parameter names, got " + fitted.dump());
+  for (const auto& name : fitted) {
+    const auto declared = r.parameters.declarations();
+    if (!name.is_string() || std::none_of(declared.begin(), declared.end(), [&](const ParameterDeclaration& d) { return d.name == name.get<std::string>(); }))
+      throw std::invalid_argument(file.string() + ": field 'fitted': " + name.dump() + " is not a parameter of the fit's model");
+    r.fitted.push_back(name.get<std::string>());
+  }
+  if (j.contains("experiments")) {
+    const nlohmann::json& ids = j["experiments"];
+    if (!ids.is_array() || ids.empty())
+      throw std::invalid_argument(file.string() + ": field 'experiments': expected a list of experiment ids, got " + ids.dump());
+    for (const auto& id : ids) {
+      if (!id.is_string()) throw std::invalid_argument(file.string() + ": field 'experiments': expected ids, got " + id.dump());
+      r.experiments.push_back(id.get<std::string>());
+    }
+  } else {
+    const nlohmann::json& id = field("experiment");
+    if (!id.is_string()) throw std::invalid_argument(file.string() + ": field 'experiment': expected an experiment id, got " + id.dump());
+    r.experiments.push_back(id.get<std::string>());
+  }
+  r.objective = objective_spec_from_json(field("objective_definition"), file.string() + ": field 'objective_definition'");
+  const nlohmann::json& seeds = field("seeds");
+  if (!seeds.is_object() || !seeds.contains("count") || !seeds["count"].is_number_integer() || seeds["count"].get<int>() < 1)
+    throw std::invalid_argument(file.string() + ": field 'seeds.count': expected a whole number >= 1, got " + seeds.dump());
+  r.seeds = seeds["count"].get<int>();
+  if (j.contains("preparation")) r.preparation = j["preparation"];
+  return r;
+}
+
 }  // namespace ugm

@@ -8,6 +8,9 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "calib/objective.hpp"
 
 #include "core/model_parameters.hpp"
 
@@ -26,5 +29,20 @@ struct ParameterUncertainty {
   std::vector<std::string> not_propagated;
 };
 ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file);
+
+// Everything a diagnosis takes from a fit file: the model at the fit, what was fitted and its
+// covariance, the calibration set, the objective and the seeds it was fitted with.
+struct FitRecord {
+  std::filesystem::path file;
+  ModelParameters parameters;
+  ParameterUncertainty uncertainty;
+  std::vector<std::string> fitted;
+  std::vector<std::string> experiments;  // the calibration set's ids, as the fit named them
+  ObjectiveSpec objective;
+  int seeds = 0;
+  nlohmann::json preparation;            // null for a fit from before issue 14
+};
+// Throws naming the file and field on anything missing or malformed.
+FitRecord fit_record_from_file(const std::filesystem::path& file);
 
 }  // namespace ugm

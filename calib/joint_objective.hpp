@@ -34,6 +34,12 @@ class JointObjective {
   // `landed` hears of each experiment's runs when they were not yet memoised (to link them to a study).
   const Point& evaluate(const ModelParameters& p, const std::function<void(const SeedRuns&)>& landed = {}, bool pool_seed_scatter = false);
 
+  // The same objective over the record read by another instrument (an instrument candidate of the
+  // diagnosis): new targets, an empty memo; every run it asks for is the same simulation as before.
+  JointObjective read_as(const ModelParameters& reading) const {
+    return JointObjective(database_, experiments_, objective_, reading, seeds_, run_, parallel_seeds_);
+  }
+
   const std::vector<Experiment>& experiments() const { return experiments_; }
   const std::vector<MeasuredTargets>& targets() const { return targets_; }
   const ObjectiveSpec& objective() const { return objective_; }

@@ -65,8 +65,10 @@ nlohmann::ordered_json MisfitSignature::to_json() const {
 }
 
 MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSpec& objective, const std::vector<RunResult>& base,
-                                 const std::vector<ParameterShift>& shifts, const Eigen::MatrixXd& covariance) {
-  if (base.empty()) throw std::invalid_argument(experiment.id + ": no simulated runs to compare with");
+                                 const std::vector<ParameterShift>& shifts, const Eigen::MatrixXd& covariance,
+                                 const std::vector<RunResult>* noise_from) {
+  const std::vector<RunResult>& scatter_runs = noise_from ? *noise_from : base;
+  if (base.empty() || scatter_runs.empty()) throw std::invalid_argument(experiment.id + ": no simulated runs to compare with");
   if (covariance.rows() != static_cast<Eigen::Index>(shifts.size()) || covariance.cols() != covariance.rows())
     throw std::invalid_argument(experiment.id + ": " + std::to_string(shifts.size()) + " parameter shifts for a covariance of " +
                                 std::to_string(covariance.rows()) + " x " + std::to_string(covariance.cols()));
@@ -79,15 +81,16 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
     if (!measured_sieve_change_percent(r).empty()) spec.use_sieves = true;
   }
   const MeasuredTargets t = measured_targets(experiment, spec, base.size());
-  const bool seed_scatter_known = base.size() > 1;
+  const bool seed_scatter_known = scatter_runs.size() > 1;
 
   MisfitSignature out;
   out.experiment = experiment.id;
   // One observable: its value per run, the measured mean and floored sd over n repetitions.
   auto add = [&](const std::string& name, const std::string& unit, const std::function<double(const RunResult&)>& value, double measured_mean,
                  double measured_sd, std::size_t n) {
-    std::vector<double> sim;
+    std::vector<double> sim, scatter;
     for (const RunResult& r : base) sim.push_back(value(r));
+    for (const RunResult& r : scatter_runs) scatter.push_back(value(r));
     const double mean = gsl_stats_mean(sim.data(), 1, sim.size());
     Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(shifts.size()));
     for (std::size_t i = 0; i < shifts.size(); ++i) {
@@ -96,7 +99,7 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
       g(static_cast<Eigen::Index>(i)) = (gsl_stats_mean(moved.data(), 1, moved.size()) - mean) / shifts[i].step;
     }
     // One seed has no scatter of its own: a specimen of the model then scatters as the measured ones do.
-    const double seed_sd = seed_scatter_known ? gsl_stats_sd(sim.data(), 1, sim.size()) : measured_sd;
+    const double seed_sd = seed_scatter_known ? gsl_stats_sd(scatter.data(), 1, scatter.size()) : measured_sd;
     ObservableMisfit o;
     o.name = name;
     o.unit = unit;
@@ -120,7 +123,7 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
   }
   // The curve as one: its level residuals whitened as the objective whitens them.
   MeasuredTargets pooled = t;
-  pool_with_seed_scatter(pooled, spec, base);
+  pool_with_seed_scatter(pooled, spec, scatter_runs);
   const std::size_t L = t.levels_N.size();
   auto whitened_levels = [&](const std::vector<RunResult>& runs) {
     const Residuals r = residuals(pooled, spec, runs);
@@ -134,12 +137,18 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
   curve.p_value = gsl_cdf_chisq_Q(curve.statistic, double(curve.dof));
   out.groups.push_back(curve);
   GroupTest bg{"Bg"}, sieves{"the sieves"};
+  // A class nothing moved in or out of (zero in every run and repetition) says nothing. The
+  // changes of the classes sum to zero (the mass is conserved), so one class repeats the others:
+  // the coarsest that moved is left out. What is left of two classes is Bg again (equal spheres
+  // break into the next class only), so the sieves are a test of their own from three on.
+  std::vector<const ObservableMisfit*> moved;
   for (const ObservableMisfit& o : out.observables) {
     if (o.name == "Bg") bg.statistic = o.test.z() * o.test.z(), bg.dof = 1;
-    // A class nothing moved in or out of (zero in every run and repetition) says nothing.
-    const bool moved = o.test.simulated != 0.0 || o.test.measured != 0.0 || o.test.seed_sd_of_mean != 0.0;
-    if (o.unit == "points" && moved) sieves.statistic += o.test.z() * o.test.z(), sieves.dof += 1;
+    if (o.unit == "points" && (o.test.simulated != 0.0 || o.test.measured != 0.0 || o.test.seed_sd_of_mean != 0.0)) moved.push_back(&o);
   }
+  if (moved.size() >= 3)
+    for (std::size_t i = 0; i + 1 < moved.size(); ++i)  // classes pan first: the last moved is the coarsest
+      sieves.statistic += moved[i]->test.z() * moved[i]->test.z(), sieves.dof += 1;
   for (GroupTest* g : {&bg, &sieves})
     if (g->dof > 0) {
       g->p_value = gsl_cdf_chisq_Q(g->statistic, double(g->dof));

@@ -32,7 +32,9 @@ struct ObservableMisfit {
 //     the objective's pooled covariance (calib/objective.hpp), A their sensitivity to the
 //     propagated parameters, C those parameters' covariance; L degrees of freedom;
 //   Bg: z^2, 1 degree of freedom;
-//   the sieves: the sum of z^2 over the classes where anything moved, one degree each.
+//   the sieves: the sum of z^2 over the classes where anything moved but the coarsest of them (the
+//     changes sum to zero, so it repeats the rest), one degree each; only from three classes that
+//     moved on (two are Bg again).
 // Holm's adjustment across the groups; a group misses beyond the noise when its adjusted p < 0.05.
 struct GroupTest {
   std::string name;  // "the curve", "Bg", "the sieves"
@@ -62,7 +64,11 @@ struct ParameterShift {
 // (empty with no shifts: the parameters' uncertainty is left out). The levels are the objective's
 // (spec.level_fractions); the sieves enter where the repetitions have sieve masses. Throws when the
 // experiment has no measured curves or a repetition never reaches a level.
+// noise_from, when given, sets the seed scatter (each observable's sd and the curve's pooled
+// covariance) in place of `base`'s own: two models, or subsets of one model's seeds, are then
+// measured with one yardstick (the held-out comparison and its jackknife).
 MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSpec& spec, const std::vector<RunResult>& base,
-                                 const std::vector<ParameterShift>& shifts, const Eigen::MatrixXd& covariance);
+                                 const std::vector<ParameterShift>& shifts, const Eigen::MatrixXd& covariance,
+                                 const std::vector<RunResult>* noise_from = nullptr);
 
 }  // namespace ugm

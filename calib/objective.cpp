@@ -33,6 +33,52 @@ nlohmann::ordered_json ObjectiveSpec::to_json() const {
   return j;
 }
 
+ObjectiveSpec objective_spec_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": expected an object, got " + j.dump());
+  ObjectiveSpec spec;
+  auto number = [&](const nlohmann::json& from, const char* key, double& into, const std::string& at) {
+    if (!from.contains(key)) return;
+    const nlohmann::json& v = from[key];
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+      throw std::invalid_argument(at + "." + key + ": expected a number >= 0, got " + v.dump());
+    into = v.get<double>();
+  };
+  auto flag = [&](const char* key, bool& into) {
+    if (!j.contains(key)) return;
+    if (!j[key].is_boolean()) throw std::invalid_argument(where + "." + key + ": expected true or false, got " + j[key].dump());
+    into = j[key].get<bool>();
+  };
+  flag("curve", spec.use_curve);
+  flag("bg", spec.use_bg);
+  if (j.contains("level_fractions")) {
+    const nlohmann::json& f = j["level_fractions"];
+    if (!f.is_array() || f.empty()) throw std::invalid_argument(where + ".level_fractions: expected a list of fractions in (0, 1), got " + f.dump());
+    spec.level_fractions.clear();
+    for (const auto& v : f) {
+      if (!v.is_number() || !(v.get<double>() > 0.0 && v.get<double>() < 1.0))
+        throw std::invalid_argument(where + ".level_fractions: expected fractions in (0, 1), got " + v.dump());
+      spec.level_fractions.push_back(v.get<double>());
+    }
+  }
+  if (j.contains("max_level_kN") && !j["max_level_kN"].is_null()) {
+    double kN = 0.0;
+    number(j, "max_level_kN", kN, where);
+    spec.max_level_kN = kN;
+  }
+  number(j, "compression_floor_mm", spec.compression_floor_mm, where);
+  number(j, "compression_floor_relative", spec.compression_floor_relative, where);
+  number(j, "bg_floor_percent", spec.bg_floor_percent, where);
+  number(j, "bg_floor_relative", spec.bg_floor_relative, where);
+  if (j.contains("sieves")) {
+    const nlohmann::json& s = j["sieves"];
+    if (!s.is_object()) throw std::invalid_argument(where + ".sieves: expected an object, got " + s.dump());
+    spec.use_sieves = true;
+    number(s, "floor_percent", spec.sieve_floor_percent, where + ".sieves");
+    number(s, "floor_relative", spec.sieve_floor_relative, where + ".sieves");
+  }
+  return spec;
+}
+
 // A repetition's change of each class's retained share, pan first, in percent of what it weighed
 // before; empty without both sieve analyses.
 std::vector<double> measured_sieve_change_percent(const Repetition& r) {

@@ -39,6 +39,10 @@ struct ObjectiveSpec {
   nlohmann::ordered_json to_json() const;
 };
 
+// The objective a fit file records (`objective_definition`, as to_json writes it); a field missing
+// keeps its default, a field of the wrong kind or out of range is refused naming `where`.
+ObjectiveSpec objective_spec_from_json(const nlohmann::json& j, const std::string& where);
+
 struct MeasuredTargets {
   std::vector<double> levels_N;
   // compression_sd_m and bg_sd_percent are the sds the residual scales use: the repetitions'

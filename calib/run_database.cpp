@@ -102,6 +102,24 @@ CREATE TRIGGER runs_are_never_deleted BEFORE DELETE ON runs
     R"sql(
 ALTER TABLE runs ADD COLUMN curve_points INTEGER;
 ALTER TABLE runs ADD COLUMN fracture_points INTEGER;
+)sql",
+    // 3 -> 4: diagnosis studies (issue 16). SQLite cannot change a CHECK in place: the table is
+    // copied into one that allows the new kind, its ids kept, so study_runs still points at them.
+    R"sql(
+CREATE TABLE studies_v4 (
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK (kind IN ('calibration', 'validation', 'scatter', 'diagnosis')),
+  experiment_id TEXT NOT NULL,
+  arguments_json TEXT NOT NULL,
+  code_version TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('running', 'done', 'failed')),
+  started_at TEXT NOT NULL,
+  finished_at TEXT,
+  result_json TEXT
+);
+INSERT INTO studies_v4 SELECT id, kind, experiment_id, arguments_json, code_version, status, started_at, finished_at, result_json FROM studies;
+DROP TABLE studies;
+ALTER TABLE studies_v4 RENAME TO studies;
 )sql"};
 static_assert(sizeof(migrations) / sizeof(migrations[0]) == run_database_schema_version);
 
@@ -207,8 +225,10 @@ RunDatabase::RunDatabase(const std::filesystem::path& file, Access access)
     return;
   }
   switch_to_wal(db_);
-  db_.execute("PRAGMA foreign_keys = ON");
+  // Migrations run before foreign keys are enforced: one that rebuilds a parent table (3 -> 4)
+  // drops it while its children still point at it (SQLite's documented way to change a schema).
   migrate(db_, run_database_schema_version);
+  db_.execute("PRAGMA foreign_keys = ON");
 }
 
 void RunDatabase::create_at_version(const std::filesystem::path& file, int version) {

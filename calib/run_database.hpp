@@ -22,7 +22,7 @@
 
 namespace ugm {
 
-inline constexpr int run_database_schema_version = 3;
+inline constexpr int run_database_schema_version = 4;
 
 // --db, else $UGMCALIB_DB, else ugmcalib-runs.sqlite in the current directory.
 std::filesystem::path default_run_database_path(const std::string& given);

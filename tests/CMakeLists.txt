@@ -201,6 +201,20 @@ add_test(NAME validate.repeat_simulates_nothing
 add_test(NAME cli.validate_warns_of_another_preparation
   COMMAND ${expect} 1 "warning: .*fit_handmade.json was fitted on specimens prepared as .*\"layers\":1.*validating on .*\"layers\":4"
           ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
+# `diagnose` refuses bad input before anything runs, naming it, and prints its plan of runs first.
+set(record ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade_record.json)
+add_test(NAME cli.diagnose_rejects_unknown_candidate
+  COMMAND ${expect} 1 "--candidates: 'gravity' is no candidate of this fit; expected one of alpha, beta, max_fractures"
+          ${cli} diagnose --params ${record} --experiment ${handmade} --candidates gravity --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_bad.sqlite)
+add_test(NAME cli.diagnose_needs_the_calibration_experiment
+  COMMAND ${expect} 1 "fit_handmade_record.json was fitted to handmade_lab: give it with --experiment"
+          ${cli} diagnose --params ${record} --experiment ${CMAKE_SOURCE_DIR}/experiments/single_20kN --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_bad.sqlite)
+add_test(NAME cli.diagnose_rejects_a_fit_file_without_a_record
+  COMMAND ${expect} 1 "fit_handmade.json: field 'fitted' missing; expected a fit result file"
+          ${cli} diagnose --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_bad.sqlite)
+add_test(NAME cli.diagnose_plan
+  COMMAND ${expect} 0 "diagnosis plan: [0-9]+ parameter points, [0-9]+ DEM runs: 0 recorded, [0-9]+ to simulate, time unknown"
+          ${cli} diagnose --params ${record} --experiment ${handmade} --plan --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_plan.sqlite)
 add_test(NAME cli.validate_rejects_zero_seeds
   COMMAND ${expect} 1 "--seeds 0: expected K >= 1" ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --seeds 0 --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
 add_test(NAME cli.validate_rejects_no_measurements

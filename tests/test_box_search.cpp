@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "calib/box_search.hpp"
 
@@ -60,3 +61,19 @@ TEST_CASE("box search: a minimum on the bound, a budget kept, the global stage f
   options.algorithm = "newton";
   CHECK_THROWS_WITH(options.validate(), Catch::Contains("--algorithm 'newton'") && Catch::Contains("bobyqa"));
 }
+
+TEST_CASE("box search: the objective's own error comes out as it was, not as NLopt's generic failure", "[fit][optimiser]") {
+  for (const char* algorithm : {"bobyqa", "sbplx"}) {
+    ugm::BoxSearchOptions options;
+    options.algorithm = algorithm;
+    options.max_evals = 50;
+    int calls = 0;
+    auto failing = [&](const std::vector<double>& x, const std::string&) {
+      if (++calls == 4) throw std::runtime_error("run 42 recorded as failed: not quasi-static");
+      return bowl(x);
+    };
+    const std::vector<double> start{0.9, 0.1};
+    CHECK_THROWS_WITH(ugm::minimise_in_unit_box(failing, start, bowl(start), options), "run 42 recorded as failed: not quasi-static");
+  }
+}
+

@@ -17,18 +17,23 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("the builtin candidates: each variant's own parameter and the unfitted wall friction", "[diagnosis][screening]") {
+TEST_CASE("the builtin candidates: each variant's own parameter, the instrument's and the unfitted wall friction", "[diagnosis][screening]") {
   const ugm::ModelParameters base;
   const std::vector<ugm::Candidate> all = ugm::builtin_candidates(base, {"E_GPa", "sigma_w_MPa", "cw"});
   std::vector<std::string> names;
   for (const ugm::Candidate& c : all) names.push_back(c.parameter);
-  for (const char* expected : {"alpha", "beta", "max_fractures", "next_sieve_share", "mu_wall"})
+  for (const char* expected : {"alpha", "beta", "max_fractures", "next_sieve_share", "mu_wall", "compliance_error_mm_per_kN", "seating_offset_mm"})
     CHECK(std::find(names.begin(), names.end(), expected) != names.end());
   for (const ugm::Candidate& c : all) {
     CHECK(c.step > 0.0);
     CHECK(c.parameter != "cw");  // a fitted, shared parameter is no candidate
-    CHECK(c.role != "instrument");
   }
+  // An instrument candidate re-reads the record: no simulated point of its own.
+  const std::vector<ugm::ModelParameters> points = ugm::screening_points(base, {"E_GPa"}, all);
+  std::size_t simulated = 0;
+  for (const ugm::Candidate& c : all)
+    if (c.role != "instrument") simulated += 2;
+  CHECK(points.size() == 1 + 2 + simulated);
   const auto with_mu_wall_fitted = ugm::builtin_candidates(base, {"E_GPa", "mu_wall"});
   CHECK(std::none_of(with_mu_wall_fitted.begin(), with_mu_wall_fitted.end(), [](const ugm::Candidate& c) { return c.parameter == "mu_wall"; }));
 }

@@ -34,11 +34,12 @@ TEST_CASE("misfit signature: nothing beyond the noise at the truth, the curve wh
   REQUIRE(right.observables.size() >= 12);
   CHECK(right.observables.front().name.rfind("u at ", 0) == 0);
   CHECK(right.observables[10].name == "Bg");
-  REQUIRE(right.groups.size() == 3);
+  // Equal spheres break into the next class only: the two classes that move are Bg again, so the
+  // sieves are no test of their own here (mini_graded's are, in the diagnosis tests).
+  REQUIRE(right.groups.size() == 2);
   CHECK(right.groups[0].name == "the curve");
   CHECK(right.groups[0].dof == 10);
-  CHECK(right.groups[2].dof >= 2);  // the classes a fragment moved into or out of, not the empty ones
-  CHECK(right.groups[2].dof < 10);
+  CHECK(right.groups[1].name == "Bg");
   CHECK(right.beyond_noise().empty());
   CHECK(right.verdict().find("mini_crush: no misfit beyond the noise: the curve (chi2") == 0);
 

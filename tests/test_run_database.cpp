@@ -33,6 +33,36 @@ ugm::RunOptions mini_options(const fs::path& dir) {
 
 }  // namespace
 
+TEST_CASE("a schema-3 database takes diagnosis studies, with its studies and their links kept", "[db][diagnosis]") {
+  const fs::path dir = scratch("migrate_v4");
+  const fs::path file = dir / "v3.sqlite";
+  ugm::RunDatabase::create_at_version(file, 3);
+  {
+    ugm::SqliteConnection old(file, ugm::SqliteConnection::Mode::read_write_create);
+    old.execute("INSERT INTO runs (simulation_key, experiment_id, experiment_files_sha256, weakening, fragments, parameters_json, "
+                "E_GPa, sigma_w_MPa, cw, m, mu, mu_wall, nu, packing_seed, strength_seed, options_json, physics_version, "
+                "code_version, host, pid, threads, status, started_at) VALUES ('k', 'mini_equal', 'h', 'stiffness-reduction', "
+                "'next-smaller-sieve', '{}', 45, 300, 0.3, 3.87, 0.7, 0.7, 0.15, 1, 1, '{}', 'p', 'c', 'host', 1, 1, 'done', "
+                "'2026-01-01T00:00:00Z')");
+    old.execute("INSERT INTO studies (id, kind, experiment_id, arguments_json, code_version, status, started_at) VALUES "
+                "(7, 'calibration', 'mini_equal', '{}', 'c', 'done', '2026-01-01T00:00:00Z')");
+    old.execute("INSERT INTO study_runs (study_id, run_id, role) VALUES (7, 1, 'optimum')");
+    CHECK_THROWS(old.execute("INSERT INTO studies (kind, experiment_id, arguments_json, code_version, status, started_at) VALUES "
+                             "('diagnosis', 'x', '{}', 'c', 'done', 'now')"));
+  }
+  ugm::RunDatabase db(file);
+  CHECK(ugm::RunDatabase::schema_version_of(file) == ugm::run_database_schema_version);
+  ugm::Statement s = db.connection().prepare("SELECT s.kind, r.role FROM studies s JOIN study_runs r ON r.study_id = s.id WHERE s.id = 7");
+  REQUIRE(s.step());
+  CHECK(s.text(0) == "calibration");
+  CHECK(s.text(1) == "optimum");
+  const std::int64_t study = db.begin_study("diagnosis", "mini_equal", {{"seeds", 1}});
+  CHECK(study > 7);
+  db.link_study_run(study, 1, "diagnosis");
+  CHECK_THROWS(db.link_study_run(study, 999, "diagnosis"));  // the foreign keys hold again after the rebuild
+  CHECK_THROWS(db.begin_study("astrology", "mini_equal", {}));
+}
+
 TEST_CASE("an older database is migrated with its runs intact", "[db]") {
   const fs::path dir = scratch("migrate");
   const fs::path file = dir / "old.sqlite";

@@ -1,0 +1,354 @@
+#include "calib/diagnosis.hpp"
+
+#include <gsl/gsl_cdf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "calib/instrument_reading.hpp"
+#include "calib/joint_objective.hpp"
+#include "calib/run_database.hpp"
+#include "calib/run_queries.hpp"
+#include "core/model_registry.hpp"
+#include "core/number_text.hpp"
+
+namespace ugm {
+
+namespace {
+
+int seeds_of(const FitRecord& fit, const DiagnosisSpec& spec) {
+  if (spec.seeds < 0) throw std::invalid_argument("diagnosis: --seeds " + std::to_string(spec.seeds) + ": expected a whole number >= 1");
+  return spec.seeds > 0 ? spec.seeds : fit.seeds;
+}
+
+// The candidates asked for, checked before anything runs.
+std::vector<Candidate> chosen_candidates(const FitRecord& fit, const DiagnosisSpec& spec) {
+  const std::vector<Candidate> all = builtin_candidates(fit.parameters, fit.fitted);
+  if (spec.candidates.empty()) return all;
+  std::vector<Candidate> out;
+  for (const std::string& name : spec.candidates) {
+    const auto c = std::find_if(all.begin(), all.end(), [&](const Candidate& k) { return k.parameter == name || k.variant == name; });
+    if (c == all.end()) {
+      std::string known;
+      for (const Candidate& k : all) known += (known.empty() ? "" : ", ") + k.parameter;
+      throw std::invalid_argument("--candidates: '" + name + "' is no candidate of this fit; expected one of " + known +
+                                  " (a fitted parameter is no candidate)");
+    }
+    out.push_back(*c);
+  }
+  return out;
+}
+
+// The signature points: the fit and one +1 se shift per propagated parameter (validation's rule:
+// downwards where +1 se leaves the physical range).
+std::vector<ParameterShift> shift_steps(const FitRecord& fit, bool propagate) {
+  std::vector<ParameterShift> out;
+  if (!propagate) return out;
+  for (std::size_t i = 0; i < fit.uncertainty.names.size(); ++i) {
+    const std::string& name = fit.uncertainty.names[i];
+    ModelParameters shifted = fit.parameters;
+    shifted.set(name, fit.parameters.value(name) + fit.uncertainty.stderrs[i]);
+    try {
+      shifted.validate();
+    } catch (const std::invalid_argument&) {
+      shifted.set(name, fit.parameters.value(name) - fit.uncertainty.stderrs[i]);
+    }
+    out.push_back({name, shifted.value(name) - fit.parameters.value(name), {}});
+  }
+  return out;
+}
+
+ModelParameters shifted(const ModelParameters& p, const ParameterShift& s) {
+  ModelParameters q = p;
+  q.set(s.name, p.value(s.name) + s.step);
+  return q;
+}
+
+}  // namespace
+
+std::vector<Experiment> order_for_diagnosis(const FitRecord& fit, const std::vector<Experiment>& experiments) {
+  std::set<std::string> seen;
+  for (const Experiment& e : experiments)
+    if (!seen.insert(e.id).second) throw std::invalid_argument("--experiment " + e.id + " is given twice");
+  std::vector<Experiment> out;
+  for (const std::string& id : fit.experiments) {
+    const auto e = std::find_if(experiments.begin(), experiments.end(), [&](const Experiment& x) { return x.id == id; });
+    if (e == experiments.end())
+      throw std::invalid_argument(fit.file.string() + " was fitted to " + id + ": give it with --experiment (the calibration set is screened too)");
+    out.push_back(*e);
+  }
+  for (const Experiment& e : experiments)
+    if (std::find(fit.experiments.begin(), fit.experiments.end(), e.id) == fit.experiments.end()) out.push_back(e);
+  return out;
+}
+
+ObjectiveSpec diagnosis_objective(const FitRecord& fit, const std::vector<Experiment>& experiments) {
+  ObjectiveSpec spec = fit.objective;
+  for (const Experiment& e : experiments)
+    for (const Repetition& r : e.repetitions)
+      if (!measured_sieve_change_percent(r).empty()) spec.use_sieves = true;
+  return spec;
+}
+
+std::string DiagnosisPlan::text() const {
+  char line[400];
+  const int to_run = runs - recorded;
+  std::string time = estimated_s < 0 ? std::string("time unknown (no recorded run of every experiment to time it by)")
+                                     : "about " + number_text(std::round(estimated_s / 60.0)) + " min";
+  std::snprintf(line, sizeof line,
+                "%d parameter points, %d DEM runs: %d recorded, %d to simulate, %s; then at most %d runs per extended fit of a named candidate",
+                points, runs, recorded, to_run, time.c_str(), extended_fit_runs_at_most);
+  return line;
+}
+
+DiagnosisPlan plan_diagnosis(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& given,
+                             const DiagnosisSpec& spec) {
+  const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
+  const int K = seeds_of(fit, spec);
+  std::vector<ModelParameters> points = screening_points(fit.parameters, fit.fitted, chosen_candidates(fit, spec), spec.jacobian_step_relative);
+  for (const ParameterShift& s : shift_steps(fit, spec.propagate)) points.push_back(shifted(fit.parameters, s));
+  std::set<std::vector<double>> distinct;
+  std::vector<ModelParameters> unique;
+  for (const ModelParameters& p : points)
+    if (distinct.insert(memo_key(p)).second) unique.push_back(p);
+  DiagnosisPlan plan;
+  plan.points = static_cast<int>(unique.size());
+  RunDatabase db(database);
+  double seconds = 0.0;
+  bool timed = true;
+  for (const Experiment& e : experiments) {
+    int missing = 0;
+    for (const ModelParameters& p : unique)
+      for (const SeedPair& pair : fit_seed_pairs(K)) {
+        RunOptions o = spec.run;
+        o.packing_seed = pair.packing, o.strength_seed = pair.strength;
+        ++plan.runs;
+        if (db.find_done(simulation_key(e, p, o))) ++plan.recorded;
+        else ++missing;
+      }
+    if (missing == 0) continue;
+    RunFilter filter;
+    filter.experiment = e.id;
+    filter.status = "done";
+    filter.limit = 20;
+    std::vector<double> walls;
+    for (const RunRow& r : list_runs(db, filter))
+      if (r.wall_s) walls.push_back(*r.wall_s);
+    if (walls.empty()) {
+      timed = false;
+      continue;
+    }
+    std::sort(walls.begin(), walls.end());
+    const int at_once = std::max(1, std::min<int>(K, spec.parallel_seeds > 0 ? spec.parallel_seeds : int(std::thread::hardware_concurrency())));
+    seconds += missing * walls[walls.size() / 2] / at_once;
+  }
+  plan.estimated_s = timed ? seconds : -1.0;
+  const int calibration_experiments = static_cast<int>(fit.experiments.size());
+  plan.extended_fit_runs_at_most = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K * calibration_experiments;
+  return plan;
+}
+
+bool CandidateConfirmation::predicts_better() const { return !held_out.empty() && ugm::predicts_better(chi2_gain, gain_low); }
+
+nlohmann::ordered_json CandidateConfirmation::to_json() const {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const HeldOutComparison& h : held_out) rows.push_back(h.to_json());
+  return {{"candidate", candidate.label()},
+          {"parameter", candidate.parameter},
+          {"value", value},
+          {"ci95", {low, high}},
+          {"interval_method", interval_method},
+          {"extended_fit_objective", fit.json.value("objective", 0.0)},
+          {"extended_fit_chi2_per_dof", fit.json.value("chi2_per_dof", 0.0)},
+          {"extended_fit_runs", fit.json.value("dem_runs", 0)},
+          {"held_out", rows},
+          {"held_out_chi2_gain", chi2_gain},
+          {"held_out_chi2_gain_ci95", {gain_low, gain_high}},
+          {"predicts_better", predicts_better()}};
+}
+
+nlohmann::ordered_json Diagnosis::to_json() const {
+  nlohmann::ordered_json sig = nlohmann::ordered_json::array(), conf = nlohmann::ordered_json::array();
+  for (const MisfitSignature& s : signatures) sig.push_back(s.to_json());
+  for (const CandidateConfirmation& c : confirmations) conf.push_back(c.to_json());
+  return {{"verdict", verdict.to_json()},
+          {"calibration_set", calibration},
+          {"held_out", held_out},
+          {"signatures", sig},
+          {"screening", screening.to_json()},
+          {"alarms", alarms.to_json()},
+          {"refitted", named},
+          {"still_alarmed_after_the_cause", still_alarmed},
+          {"confirmations", conf},
+          {"runs_simulated", runs_simulated},
+          {"runs_reused", runs_reused}};
+}
+
+Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& given,
+                   const DiagnosisSpec& spec, const std::function<void(const std::string&)>& progress) {
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
+  const int K = seeds_of(fit, spec);
+  const std::vector<Candidate> candidates = chosen_candidates(fit, spec);
+  const ObjectiveSpec objective_spec = diagnosis_objective(fit, experiments);
+  Diagnosis out;
+  const std::size_t n_calibration = fit.experiments.size();
+  for (std::size_t e = 0; e < experiments.size(); ++e) (e < n_calibration ? out.calibration : out.held_out).push_back(experiments[e].id);
+
+  JointObjective objective(database, experiments, objective_spec, fit.parameters, K, spec.run, spec.parallel_seeds);
+  auto landed = [&](const SeedRuns& runs) {
+    out.runs_simulated += runs.simulated, out.runs_reused += runs.reused;
+    out.run_ids.insert(out.run_ids.end(), runs.run_ids.begin(), runs.run_ids.end());
+  };
+  auto point_label = [&](const std::string& what) {
+    say(what + ": " + std::to_string(K) + " seeds on each of " + std::to_string(experiments.size()) + " experiments (" +
+        std::to_string(out.runs_simulated) + " runs simulated, " + std::to_string(out.runs_reused) + " reused so far)");
+  };
+
+  // 1. Signatures at the fit, with the fit's uncertainty carried by +1 se runs on the same seeds.
+  point_label("the fit");
+  const JointObjective::Point& base = objective.evaluate(fit.parameters, landed, /*pool_seed_scatter=*/true);
+  std::vector<ParameterShift> steps = shift_steps(fit, spec.propagate);
+  std::vector<std::vector<ParameterShift>> shifts(experiments.size());
+  for (const ParameterShift& s : steps) {
+    point_label(s.name + " +1 se");
+    const JointObjective::Point& moved = objective.evaluate(shifted(fit.parameters, s), landed);
+    for (std::size_t e = 0; e < experiments.size(); ++e) shifts[e].push_back({s.name, s.step, moved.runs[e].runs});
+  }
+  const Eigen::MatrixXd covariance = spec.propagate ? fit.uncertainty.covariance : Eigen::MatrixXd(0, 0);
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    out.signatures.push_back(misfit_signature(as_read_by(experiments[e], fit.parameters), objective_spec, base.runs[e].runs, shifts[e], covariance));
+    say(out.signatures.back().verdict());
+  }
+
+  // 2. The screening over every experiment given.
+  say("screening " + std::to_string(candidates.size()) + " candidates");
+  out.screening = screen_candidates(objective, fit.parameters, fit.fitted, candidates, spec.jacobian_step_relative, landed);
+  for (const CandidateScore& c : out.screening.scores)
+    say("  " + c.candidate.label() + (c.not_screened.empty() ? "" : ": not screened (" + c.not_screened + ")") + ": LM " + number_text(std::round(c.test.statistic * 100) / 100) + ", p " +
+        number_text(std::round(c.test.p_value * 1000) / 1000));
+  out.alarms = alarm_family(out.signatures, out.screening);
+  std::vector<std::size_t> queue = alarmed_candidates(out.screening, out.alarms);
+
+  // 3. Each named candidate refitted on the calibration set and judged on the held-out experiments.
+  std::vector<Experiment> calibration(experiments.begin(), experiments.begin() + static_cast<std::ptrdiff_t>(n_calibration));
+  std::vector<CauseSummary> summaries;
+  const double z95 = gsl_cdf_ugaussian_Pinv(0.975);
+  int refits = 0;
+  while (!queue.empty() && refits < diagnosis_max_refits) {
+    const std::size_t index = queue.front();
+    queue.erase(queue.begin());
+    ++refits;
+    const CandidateScore& score = out.screening.scores[index];
+    const Candidate& c = score.candidate;
+    out.named.push_back(c.label());
+    say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
+    CandidateConfirmation conf;
+    conf.candidate = c;
+    const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter);
+    const double base_value = fit.parameters.value(c.parameter);
+    // The extended fit starts from one Gauss-Newton step of the base parameters and the candidate's
+    // together, from the screening's own derivatives (no new run): r + [J s] delta = 0 in least squares.
+    Eigen::MatrixXd A(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
+    A << out.screening.base_directions, score.sensitivity;
+    const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-out.screening.residuals);
+    ModelParameters start = with_candidate_variant(fit.parameters, c);
+    for (std::size_t i = 0; i < fit.fitted.size(); ++i) {
+      const Bounds b = default_bounds(fit.fitted[i]);
+      start.set(fit.fitted[i], std::clamp(fit.parameters.value(fit.fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
+    }
+    const double one_step = std::clamp(base_value + delta(delta.size() - 1), d->search_lower, d->search_upper);
+    FitSpec fs;
+    fs.fit = fit.fitted;
+    fs.seeds = K;
+    fs.objective = objective_spec;
+    fs.run = spec.run;
+    fs.parallel_seeds = spec.parallel_seeds;
+    fs.max_evals = spec.refit_max_evals;
+    fs.jacobian_step_relative = spec.jacobian_step_relative;
+    const double linear_low = base_value + score.test.step - z95 * score.test.step_stderr;
+    const double linear_high = base_value + score.test.step + z95 * score.test.step_stderr;
+    if (c.role == "instrument") {
+      // The record is linear in an instrument's parameter (and the fit cannot search it: it reads
+      // the record): the step's value stands, the base parameters refitted under it.
+      start.set(c.parameter, one_step);
+      conf.value = one_step, conf.low = linear_low, conf.high = linear_high;
+      conf.interval_method = "the Gauss-Newton step from the base fit (the record is read again; linear in it), +-1.96 se of the score";
+    } else if (is_whole_number_parameter(c.parameter)) {
+      // A count cannot be searched continuously: the base parameters refitted at the count the
+      // step rounds to, its interval the linear one widened to whole numbers.
+      const double n = std::clamp(std::round(one_step), d->physical.lower + 1.0, d->search_upper);
+      start.set(c.parameter, n);
+      conf.value = n;
+      conf.low = std::max(d->physical.lower, std::floor(linear_low));
+      conf.high = std::min(d->physical.upper, std::ceil(linear_high));
+      conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the score's linear 95 % interval widened to whole numbers";
+    } else {
+      start.set(c.parameter, one_step);
+      fs.fit.push_back(c.parameter);
+      conf.interval_method = "the extended fit's linearised 95 % interval";
+    }
+    fs.start = start;
+    conf.fit = run_fit(database, calibration, fs);
+    out.runs_simulated += conf.fit.runs_simulated, out.runs_reused += conf.fit.runs_reused;
+    for (const auto& id : conf.fit.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+    if (conf.interval_method.rfind("the extended fit", 0) == 0) {
+      const auto& row = conf.fit.json["parameters"][c.parameter];
+      conf.value = row["value"].get<double>();
+      if (row["ci95"].is_array()) conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
+      else conf.low = d->search_lower, conf.high = d->search_upper;  // not identifiable: the whole range
+    }
+    double variance = 0.0;
+    for (std::size_t e = n_calibration; e < experiments.size(); ++e) {
+      say("predicting " + experiments[e].id + " with the extended fit");
+      SeedRuns after = simulate_seed_pairs(database, experiments[e], conf.fit.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+      landed(after);
+      conf.held_out.push_back(compare_held_out(as_read_by(experiments[e], fit.parameters), as_read_by(experiments[e], conf.fit.best),
+                                               objective_spec, base.runs[e].runs, after.runs, out.calibration));
+      const HeldOutComparison& h = conf.held_out.back();
+      conf.chi2_gain += h.chi2_gain;
+      const double t = K >= 3 ? gsl_cdf_tdist_Pinv(0.975, double(K - 1)) : 1.0;
+      variance += std::pow((h.gain_high - h.gain_low) / (2.0 * t), 2);
+    }
+    const double t = K >= 3 ? gsl_cdf_tdist_Pinv(0.975, double(K - 1)) : 0.0;
+    conf.gain_low = conf.chi2_gain - t * std::sqrt(variance), conf.gain_high = conf.chi2_gain + t * std::sqrt(variance);
+    CauseSummary s{c.label(), c.parameter, conf.value, conf.low, conf.high};
+    for (const HeldOutComparison& h : conf.held_out) {
+      s.chi2_before += h.before.chi2, s.chi2_after += h.after.chi2;
+      s.curve_rms_before = std::max(s.curve_rms_before, h.before.curve_rms_percent);
+      s.curve_rms_after = std::max(s.curve_rms_after, h.after.curve_rms_percent);
+    }
+    s.gain_low = conf.gain_low, s.gain_high = conf.gain_high;
+    s.held_out = !conf.held_out.empty();
+    s.confirmed = conf.predicts_better();
+    summaries.push_back(s);
+    say(std::string("  ") + (s.confirmed ? "predicts better" : "predicts no better") + ": held-out chi2 " + number_text(s.chi2_before) + " -> " +
+        number_text(s.chi2_after));
+    const bool cause = s.confirmed;
+    const ModelParameters extended = conf.fit.best;
+    out.confirmations.push_back(std::move(conf));
+    if (!cause) continue;
+    // A cause is taken: what is left is judged at the extended fit, every experiment's residuals
+    // there (runs recorded by its fit and its predictions) with the cause's direction projected out.
+    // What still raises an alarm is reported, not refitted (one cause per diagnosis).
+    JointObjective reread = objective.read_as(extended);
+    const bool instrument = c.role == "instrument";
+    const Residuals& at_extended = (instrument ? reread : objective).evaluate(extended, landed, instrument).residuals;
+    Eigen::MatrixXd J(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
+    J << out.screening.base_directions, score.sensitivity;
+    const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(at_extended.values.data(), static_cast<Eigen::Index>(at_extended.values.size()));
+    for (std::size_t left : still_alarmed(out.screening, r, J, queue)) out.still_alarmed.push_back(out.screening.scores[left].candidate.label());
+    break;
+  }
+  out.verdict = diagnosis_verdict(out.alarms, out.signatures, summaries, out.still_alarmed);
+  return out;
+}
+
+}  // namespace ugm

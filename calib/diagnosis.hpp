@@ -1,0 +1,85 @@
+#pragma once
+// The discrepancy analysis (`ugmcalib diagnose`, issue 16; calib/README "Diagnosis"): at a base fit,
+// what the simulation gets wrong on each experiment (signatures), which candidate extension of the
+// model accounts for it (the score screening over every experiment given), the extended model
+// refitted on the calibration set and judged on the experiments it did not see, and one verdict.
+// The experiments the fit used are the calibration set; the others are held out. Nothing here reads
+// a dataset's provenance: the verdict comes from the measurements alone.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/calibration.hpp"
+#include "calib/candidate_screening.hpp"
+#include "calib/diagnosis_verdict.hpp"
+#include "calib/held_out_misfit.hpp"
+#include "calib/misfit_signature.hpp"
+
+namespace ugm {
+
+struct DiagnosisSpec {
+  int seeds = 0;                         // K seed pairs per experiment; 0: the fit's
+  int parallel_seeds = 0;
+  RunOptions run;
+  bool propagate = true;                 // the fit's parameter uncertainty in the signatures (+1 se runs)
+  std::vector<std::string> candidates;   // candidate parameters to screen; empty: every builtin one
+  // Per extended fit: it starts from one Gauss-Newton step of the base parameters and the candidate
+  // from the screening's derivatives; 0 keeps that step (its uncertainty from a Jacobian there).
+  int refit_max_evals = 30;
+  double jacobian_step_relative = 0.10;  // as the fit's, so its Jacobian runs are reused
+};
+
+// The experiments of a diagnosis: the calibration set first (as the fit names it), then the others.
+// Throws when a calibration experiment is not among them, or one is given twice.
+std::vector<Experiment> order_for_diagnosis(const FitRecord& fit, const std::vector<Experiment>& experiments);
+
+// The objective of the screening and of the extended fits: the fit's, with the sieves wherever a
+// repetition has both sieve analyses (a fragment rule is seen nowhere else).
+ObjectiveSpec diagnosis_objective(const FitRecord& fit, const std::vector<Experiment>& experiments);
+
+// What a diagnosis will simulate before it starts: the signature and screening points times K seeds
+// per experiment, how many are recorded already, and a time from the recorded runs' wall times.
+struct DiagnosisPlan {
+  int points = 0, runs = 0, recorded = 0;
+  double estimated_s = -1.0;            // -1: no recorded run of some experiment to time it by
+  int extended_fit_runs_at_most = 0;    // per confirmed candidate: (max evals + Jacobian) x K x calibration
+  std::string text() const;
+};
+DiagnosisPlan plan_diagnosis(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
+                             const DiagnosisSpec& spec);
+
+struct CandidateConfirmation {
+  Candidate candidate;
+  FitResult fit;                         // the extended fit on the calibration set
+  double value = 0.0, low = 0.0, high = 0.0;  // the candidate's parameter and its 95 % interval
+  std::string interval_method;
+  std::vector<HeldOutComparison> held_out;
+  double chi2_gain = 0.0, gain_low = 0.0, gain_high = 0.0;  // summed over the held-out experiments
+  bool predicts_better() const;          // diagnosis_verdict.hpp's rule
+  nlohmann::ordered_json to_json() const;
+};
+
+struct Diagnosis {
+  std::vector<std::string> calibration, held_out;
+  std::vector<MisfitSignature> signatures;       // per experiment, in order
+  Screening screening;
+  AlarmFamily alarms;                            // signatures and candidates together
+  std::vector<std::string> named;                // candidates refitted in turn (labels)
+  std::vector<std::string> still_alarmed;        // after the cause: candidates still alarmed (not refitted)
+  std::vector<CandidateConfirmation> confirmations;
+  DiagnosisVerdict verdict;
+  std::vector<std::int64_t> run_ids;
+  int runs_simulated = 0, runs_reused = 0;
+  nlohmann::ordered_json to_json() const;
+};
+
+// progress hears of each stage and of each run that lands.
+Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
+                   const DiagnosisSpec& spec, const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace ugm

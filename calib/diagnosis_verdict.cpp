@@ -1,0 +1,120 @@
+#include "calib/diagnosis_verdict.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "calib/score_test.hpp"
+#include "core/number_text.hpp"
+
+namespace ugm {
+
+bool AlarmFamily::any() const {
+  return std::any_of(members.begin(), members.end(), [](const Member& m) { return m.alarm(); });
+}
+
+nlohmann::ordered_json AlarmFamily::to_json() const {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const Member& m : members) rows.push_back({{"test", m.name}, {"p_value", m.p_value}, {"p_holm", m.p_holm}, {"alarm", m.alarm()}});
+  return {{"rule", "Holm's step-down over every signature group of every experiment and every candidate's score; an alarm where the "
+                   "adjusted p < " + number_text(diagnosis_false_alarm_rate)},
+          {"false_alarm_rate", diagnosis_false_alarm_rate},
+          {"tests", rows}};
+}
+
+AlarmFamily alarm_family(const std::vector<MisfitSignature>& signatures, const Screening& screening) {
+  AlarmFamily f;
+  for (const MisfitSignature& s : signatures)
+    for (const GroupTest& g : s.groups) f.members.push_back({s.experiment + ": " + g.name, g.p_value});
+  f.first_candidate = f.members.size();
+  for (const CandidateScore& c : screening.scores) f.members.push_back({"candidate " + c.candidate.label(), c.test.p_value});
+  std::vector<double> p;
+  for (const auto& m : f.members) p.push_back(m.p_value);
+  const std::vector<double> adjusted = holm_adjusted(p);
+  for (std::size_t i = 0; i < f.members.size(); ++i) f.members[i].p_holm = adjusted[i];
+  return f;
+}
+
+std::vector<std::size_t> alarmed_candidates(const Screening& s, const AlarmFamily& family) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < s.scores.size(); ++i)
+    if (family.members.at(family.first_candidate + i).alarm()) out.push_back(i);
+  std::stable_sort(out.begin(), out.end(), [&](std::size_t a, std::size_t b) { return s.scores[a].test.statistic > s.scores[b].test.statistic; });
+  return out;
+}
+
+std::vector<std::size_t> still_alarmed(const Screening& s, const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const std::vector<std::size_t>& among) {
+  std::vector<double> p, statistic;
+  for (std::size_t i : among) {
+    const ScoreTest t = score_test(r, J, s.scores.at(i).sensitivity);
+    p.push_back(t.p_value), statistic.push_back(t.statistic);
+  }
+  const std::vector<double> adjusted = holm_adjusted(p);
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < among.size(); ++k)
+    if (adjusted[k] < diagnosis_false_alarm_rate) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return statistic[a] > statistic[b]; });
+  std::vector<std::size_t> out;
+  for (std::size_t k : order) out.push_back(among[k]);
+  return out;
+}
+
+bool predicts_better(double chi2_gain, double gain_low) { return chi2_gain > 0.0 && gain_low > 0.0; }
+
+nlohmann::ordered_json DiagnosisVerdict::to_json() const { return {{"kind", kind}, {"text", text}, {"causes", causes}}; }
+
+DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
+                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed) {
+  DiagnosisVerdict v;
+  auto g3 = [](double x) { return number_text(std::round(x * 1000) / 1000); };
+  if (!family.any()) {
+    double smallest = 1.0;
+    std::string where;
+    for (const auto& m : family.members)
+      if (m.p_value < smallest) smallest = m.p_value, where = m.name;
+    v.kind = "no misfit";
+    v.text = "no misfit beyond the scatter: none of " + std::to_string(family.members.size()) + " tests raises an alarm at a family-wise rate of " +
+             number_text(diagnosis_false_alarm_rate) + (where.empty() ? "" : " (the smallest p: " + g3(smallest) + ", " + where + ")");
+    return v;
+  }
+  std::string causes, unconfirmed;
+  for (const CauseSummary& c : named) {
+    char text[400];
+    if (c.confirmed) {
+      std::snprintf(text, sizeof text, "cause: %s = %s [%s, %s]; held-out misfit (chi2) from %s to %s (gain 95 %% [%s, %s]), curve rms %s %% to %s %%",
+                    c.label.c_str(), g3(c.value).c_str(), g3(c.low).c_str(), g3(c.high).c_str(), g3(c.chi2_before).c_str(),
+                    g3(c.chi2_after).c_str(), g3(c.gain_low).c_str(), g3(c.gain_high).c_str(), g3(c.curve_rms_before).c_str(),
+                    g3(c.curve_rms_after).c_str());
+      causes += (causes.empty() ? "" : "; ") + std::string(text);
+      v.causes.push_back(c.label);
+    } else if (c.held_out) {
+      std::snprintf(text, sizeof text, "%s fits it (%s = %s) but predicts no better on the held-out experiments (chi2 %s to %s, gain 95 %% [%s, %s])",
+                    c.label.c_str(), c.parameter.c_str(), g3(c.value).c_str(), g3(c.chi2_before).c_str(), g3(c.chi2_after).c_str(),
+                    g3(c.gain_low).c_str(), g3(c.gain_high).c_str());
+      unconfirmed += (unconfirmed.empty() ? "" : "; ") + std::string(text);
+    } else {
+      unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " fits it (" + c.parameter + " = " + g3(c.value) +
+                     ") but is not confirmed: no experiment was held out from the fit";
+    }
+  }
+  if (!causes.empty()) {
+    std::string left;
+    for (const std::string& l : still_alarmed) left += (left.empty() ? "" : ", ") + l;
+    v.kind = "cause";
+    v.text = causes + (unconfirmed.empty() ? "" : "; not a cause: " + unconfirmed) +
+             (left.empty() ? "" : "; still beyond the noise once it is taken, not refitted: " + left);
+    return v;
+  }
+  std::string signature;
+  for (const MisfitSignature& s : signatures)
+    for (const std::string& g : s.beyond_noise()) signature += (signature.empty() ? "" : ", ") + s.experiment + ": " + g;
+  std::string alarms;
+  for (const auto& m : family.members)
+    if (m.alarm()) alarms += (alarms.empty() ? "" : ", ") + m.name + " (p " + g3(m.p_holm) + " after Holm)";
+  v.kind = "unexplained";
+  v.text = "a misfit that no candidate explains; its signature: " + (signature.empty() ? std::string("no group beyond the noise alone") : signature) +
+           "; the alarms: " + alarms + (unconfirmed.empty() ? "" : "; " + unconfirmed);
+  return v;
+}
+
+}  // namespace ugm

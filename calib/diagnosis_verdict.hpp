@@ -1,0 +1,75 @@
+#pragma once
+// The decisions of a diagnosis and their thresholds, named (issue 16 item 4): which tests raise an
+// alarm, which candidates are named, when an extension predicts better, and the verdict's words.
+// The command line only renders what is decided here.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "calib/candidate_screening.hpp"
+#include "calib/misfit_signature.hpp"
+
+namespace ugm {
+
+// The family-wise false-alarm rate of a whole diagnosis: data the base model made get any verdict
+// but "no misfit beyond the scatter" at most this often (Holm over every test of the family; the
+// chi-square and normal approximations of the tests make it nominal, see calib/README).
+constexpr double diagnosis_false_alarm_rate = 0.05;
+
+// The most alarmed candidates refitted, strongest first, until one is a cause: each refit is a
+// fit of its own (tens of K-seed points), so the cost stays bounded when nothing confirms.
+constexpr int diagnosis_max_refits = 3;
+
+// Every test of one diagnosis: each experiment's signature groups and each candidate's score.
+struct AlarmFamily {
+  struct Member {
+    std::string name;          // "single_35kN: the curve", "candidate weakening repeated: max_fractures"
+    double p_value = 1.0, p_holm = 1.0;
+    bool alarm() const { return p_holm < diagnosis_false_alarm_rate; }
+  };
+  std::vector<Member> members;  // the signatures' groups first, then the candidates in screening order
+  std::size_t first_candidate = 0;
+  bool any() const;
+  nlohmann::ordered_json to_json() const;
+};
+AlarmFamily alarm_family(const std::vector<MisfitSignature>& signatures, const Screening& screening);
+
+// The candidates the family alarms on, strongest score first: the order in which a diagnosis
+// names and confirms them. Indices into screening.scores.
+std::vector<std::size_t> alarmed_candidates(const Screening& screening, const AlarmFamily& family);
+
+// After a cause is taken (its direction added to J, the residuals r those of the extended fit),
+// which of `among` still raise an alarm: score tests with J's directions projected out, Holm across
+// `among` at the same rate, strongest first. A candidate that only repeats the cause drops out.
+std::vector<std::size_t> still_alarmed(const Screening& screening, const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
+                                       const std::vector<std::size_t>& among);
+
+// An extension predicts better when the held-out chi2 falls by more than its seed noise: the 95 %
+// jackknife interval of the gain lies above zero. One that fits better but predicts no better is
+// not a cause.
+bool predicts_better(double chi2_gain, double gain_low);
+
+struct CauseSummary {
+  std::string label, parameter;
+  double value = 0.0, low = 0.0, high = 0.0;
+  double chi2_before = 0.0, chi2_after = 0.0, gain_low = 0.0, gain_high = 0.0;
+  double curve_rms_before = 0.0, curve_rms_after = 0.0;
+  bool held_out = false;  // there was an experiment to judge it on
+  bool confirmed = false;
+};
+
+struct DiagnosisVerdict {
+  std::string kind;  // "no misfit", "cause", "unexplained"
+  std::string text;  // one paragraph
+  std::vector<std::string> causes;  // labels of the confirmed candidates
+  nlohmann::ordered_json to_json() const;
+};
+// still_alarmed: candidates that still raise an alarm once the cause is taken (not refitted).
+DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
+                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed = {});
+
+}  // namespace ugm

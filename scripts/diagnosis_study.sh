@@ -1,0 +1,71 @@
+#!/bin/bash
+# The diagnosis's false alarms and power, measured: null datasets made by the base model (different
+# packing, strength and noise seeds) and datasets with one candidate planted, each on the two mini
+# experiments (tests/experiments/mini_graded, the graded mix, and mini_crush, equal spheres). For
+# each: `synth` both, a base fit of E and sigma_w on the graded mix, `diagnose` on both (the equal
+# spheres held out), and one table row: what was planted, the verdict, the causes named, the
+# runs and the time. Nothing tells `diagnose` what was planted; the table says how often it finds
+# it, and how often it finds something in the null data (the design promises at most 5 %).
+#
+# usage: scripts/diagnosis_study.sh OUT_DIR [NULLS] [K]   (default 5 null datasets, K = 4 seeds)
+#        writes OUT_DIR/diagnosis-study.md; each dataset's folder stays under OUT_DIR/work.
+#        Cost: about 300-450 mini runs per dataset, 4-8 minutes each on 2 cores.
+# environment: UGMCALIB (the binary, default build/apps/ugmcalib).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ugm=${UGMCALIB:-build/apps/ugmcalib}
+[ $# -ge 1 ] || { echo "usage: $0 OUT_DIR [NULLS] [K]" >&2; exit 2; }
+out=$1 nulls=${2:-5} k=${3:-4}
+[[ $nulls =~ ^[0-9]+$ && $k =~ ^[0-9]+$ && $k -ge 2 ]] || { echo "$0: NULLS and K: whole numbers, K >= 2" >&2; exit 2; }
+[ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
+mkdir -p "$out/work"
+cache="$out/work/cache"
+table="$out/diagnosis-study.md"
+rows=()
+
+one() {  # name, seed offset, then the synth model options of what is planted
+  local name=$1 offset=$2
+  shift 2
+  local w="$out/work/$name" start=$SECONDS
+  rm -rf "$w"
+  mkdir -p "$w"
+  local p1=$((100 + offset + 1)) s1=$((200 + offset + 1))
+  for e in mini_graded mini_crush; do
+    "$ugm" synth --experiment tests/experiments/$e --out "$w/$e" --repetitions 4 \
+      --packing-seeds $p1 $((p1 + 1)) $((p1 + 2)) $((p1 + 3)) --strength-seeds $s1 $((s1 + 1)) $((s1 + 2)) $((s1 + 3)) \
+      --noise-seed $((offset + 1)) --sigma-w-MPa 200 --cache "$cache" --quiet "$@" > /dev/null
+  done
+  "$ugm" fit --experiment "$w/mini_graded" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --seeds $k --max-evals 12 \
+    --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/fit.txt"
+  "$ugm" diagnose --params "$w/fit_mini_graded.json" --experiment "$w/mini_graded" --experiment "$w/mini_crush" --refit-max-evals 10 \
+    --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/diagnose.txt"
+  local verdict kind
+  verdict=$(sed -n 's/^verdict (\([a-z ]*\)): //p' "$w/diagnose.txt")
+  kind=$(sed -n 's/^verdict (\([a-z ]*\)).*/\1/p' "$w/diagnose.txt")
+  local runs
+  runs=$(sed -n 's/^\([0-9]*\) DEM runs simulated.*/\1/p' "$w/diagnose.txt")
+  rows+=("| $name | ${*:-(base model)} | $kind | ${verdict//|//} | $runs | $((SECONDS - start)) s |")
+  echo "$name: $kind" >&2
+}
+
+for i in $(seq 1 "$nulls"); do one "null_$i" $((10 * i)); done
+one planted_seating_offset 0 --instrument miscalibrated --seating-offset-mm 0.3
+one planted_compliance_error 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.03
+one planted_max_fractures 0 --weakening repeated --max-fractures 5
+one planted_beta 0 --weakening size-dependent --beta -2
+one planted_alpha 0 --failure size-exponent --alpha 6
+one planted_next_sieve_share 0 --fragments split --next-sieve-share 0.4
+one planted_mu_wall 0 --mu-wall 0.3
+
+{
+  echo "# Diagnosis study: false alarms and power on the mini experiments"
+  echo
+  echo "Made by \`scripts/diagnosis_study.sh $out $nulls $k\` with $("$ugm" --version) on $(date -u +%Y-%m-%d). Each row: both mini"
+  echo "experiments synthesised (4 repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on mini_graded"
+  echo "(K = $k, 12 evaluations), \`diagnose\` over mini_graded and the held-out mini_crush (K = $k, refits of 10 evaluations)."
+  echo
+  echo "| dataset | planted | verdict | text | runs simulated by diagnose | wall |"
+  echo "|---|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
+} > "$table"
+echo "wrote $table" >&2

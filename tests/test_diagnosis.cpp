@@ -1,0 +1,128 @@
+// `diagnose` end to end on small synthetic experiments of two gradations (calib/diagnosis.hpp):
+// data recorded through a seating offset of 0.3 mm (the instrument candidate, planted in both
+// experiments), a base fit of E and sigma_w on the equal spheres, and the diagnosis over them and
+// the held-out graded mix names the offset, and nothing else, as the cause, with an interval that
+// holds 0.3 and a better held-out prediction; the same data without their provenance get the same
+// verdict from the recorded runs alone. Data the base model made get "no misfit beyond the
+// scatter". Nothing tells the code what was planted.
+//
+// Measured when written (4 repetitions, K = 4): the base fit absorbs the offset into E (27.6 GPa
+// for 45); the offset is refitted to 0.214 [0.109, 0.319] and the held-out chi2 falls from 31.6 to
+// 12.4 (gain 95 % [8.1, 30.4]). With the roles swapped (fitted on the graded mix) the offset is
+// named too, but the held-out equal spheres' seeds 1-4 break 16 % at the truth where the data's
+// break 11 % (2.5 sd), so their Bg hides the better curve: 100 spheres are a noisy judge.
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "calib/diagnosis.hpp"
+#include "calib/synthetic_lab.hpp"
+#include "tests/test_paths.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// One packing cache for the diagnosis tests: they simulate the same specimens (seeds 1-4 and
+// 101-104 of the two mini experiments); a packing depends on its key alone.
+fs::path shared_cache() {
+  const fs::path dir = fs::temp_directory_path() / "ugm_test_diagnosis_packings";
+  fs::create_directories(dir);
+  return dir;
+}
+
+ugm::FitRecord base_fit(const fs::path& dir, const ugm::Experiment& data, const ugm::RunOptions& run) {
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa", "sigma_w_MPa"};
+  spec.start.set("sigma_w_MPa", 200.0);
+  spec.seeds = 4;
+  spec.max_evals = 12;
+  spec.run = run;
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
+  std::ofstream(dir / "fit.json") << fit.json.dump(2);
+  return ugm::fit_record_from_file(dir / "fit.json");
+}
+
+// The dataset as someone else might send it: the same measurements, no provenance.
+fs::path without_provenance(const fs::path& dataset, const fs::path& out) {
+  fs::create_directories(out);
+  for (const auto& f : fs::directory_iterator(dataset)) fs::copy_file(f.path(), out / f.path().filename(), fs::copy_options::overwrite_existing);
+  std::ifstream in(dataset / "experiment.json");
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+  REQUIRE(j.contains("provenance"));
+  j.erase("provenance");
+  std::ofstream(out / "experiment.json") << j.dump(2);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("diagnose names a planted seating offset and nothing else, holds its value and predicts the held-out graded mix better", "[diagnosis][simulation]") {
+  const fs::path dir = ugm::test::scratch("diagnosis_seating");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.set("sigma_w_MPa", 200.0);
+  truth.parameters.instrument = "miscalibrated";
+  truth.parameters.set("seating_offset_mm", 0.3);
+  truth.run.cache_dir = shared_cache();
+  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
+  const ugm::Experiment graded = ugm::load_experiment((dir / "mini_graded").string());
+  const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
+
+  ugm::RunOptions run;
+  run.cache_dir = shared_cache();
+  const ugm::FitRecord fit = base_fit(dir, spheres, run);  // the base model: the record read as it is
+  ugm::DiagnosisSpec spec;
+  spec.run = run;
+  spec.refit_max_evals = 10;
+  const ugm::DiagnosisPlan plan = ugm::plan_diagnosis(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  CHECK(plan.recorded >= 4);  // the fit's own K runs at its optimum
+  CHECK(plan.runs == plan.points * 4 * 2);
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  INFO(d.verdict.text);
+  CHECK(d.calibration == std::vector<std::string>{"mini_crush"});  // the fit's experiment first, whatever the order given
+  CHECK(d.held_out == std::vector<std::string>{"mini_graded"});
+  REQUIRE(d.verdict.kind == "cause");
+  REQUIRE(d.verdict.causes == std::vector<std::string>{"instrument miscalibrated: seating_offset_mm"});
+  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
+                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "seating_offset_mm"; });
+  REQUIRE(cause != d.confirmations.end());
+  CHECK(cause->low <= 0.3);
+  CHECK(cause->high >= 0.3);
+  CHECK(cause->predicts_better());
+  REQUIRE(cause->held_out.size() == 1);
+  CHECK(cause->held_out[0].after.chi2 < cause->held_out[0].before.chi2);
+  CHECK(cause->fit.best.instrument == "miscalibrated");  // the extended fit is a fit file of the extended model
+  CHECK(d.runs_simulated > 0);
+
+  // Without provenance: the same verdict, every run taken from the database.
+  const ugm::Experiment graded_plain = ugm::load_experiment(without_provenance(dir / "mini_graded", dir / "plain" / "mini_graded").string());
+  const ugm::Experiment spheres_plain = ugm::load_experiment(without_provenance(dir / "mini_crush", dir / "plain" / "mini_crush").string());
+  const ugm::Diagnosis again = ugm::diagnose(dir / "runs.sqlite", fit, {graded_plain, spheres_plain}, spec);
+  CHECK(again.verdict.kind == d.verdict.kind);
+  CHECK(again.verdict.causes == d.verdict.causes);
+  CHECK(again.verdict.text == d.verdict.text);
+  CHECK(again.runs_simulated == 0);
+}
+
+TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model made", "[diagnosis][simulation]") {
+  const fs::path dir = ugm::test::scratch("diagnosis_null");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.set("sigma_w_MPa", 200.0);
+  truth.run.cache_dir = shared_cache();
+  truth.lab.noise_seed = 7;
+  truth.strength_seeds = {301, 302, 303, 304};  // other specimens than the planted test's
+  ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / "mini_crush").string()), truth, dir / "mini_crush");
+  const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
+  ugm::RunOptions run;
+  run.cache_dir = shared_cache();
+  const ugm::FitRecord fit = base_fit(dir, spheres, run);
+  ugm::DiagnosisSpec spec;
+  spec.run = run;
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {spheres}, spec);
+  INFO(d.to_json().dump(1).substr(0, 4000));
+  CHECK(d.verdict.kind == "no misfit");
+  CHECK(d.verdict.text.rfind("no misfit beyond the scatter", 0) == 0);
+  CHECK(d.confirmations.empty());
+  CHECK(d.alarms.members.size() == d.screening.scores.size() + 2);  // the curve and Bg (equal spheres: the sieves are Bg), then the candidates
+}

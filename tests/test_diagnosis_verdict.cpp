@@ -1,0 +1,119 @@
+// The decisions of a diagnosis on made-up screenings whose answer is known: the family of tests
+// and its Holm adjustment, the candidates named in turn (one that only repeats a named one is not
+// named again), when an extension predicts better, and the verdict's three kinds. No simulation.
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "calib/diagnosis_verdict.hpp"
+#include "calib/fit_file.hpp"
+#include "calib/objective.hpp"
+#include "tests/test_paths.hpp"
+
+namespace {
+
+// m residuals of unit noise, two base directions, and candidates given by their sensitivities.
+ugm::Screening screening_of(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const std::vector<Eigen::VectorXd>& s) {
+  ugm::Screening out;
+  out.residuals = r;
+  out.base_directions = J;
+  std::vector<double> p;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    ugm::CandidateScore c{{"weakening", "v" + std::to_string(i), "p" + std::to_string(i), 0.1}, ugm::score_test(r, J, s[i]), s[i]};
+    p.push_back(c.test.p_value);
+    out.scores.push_back(c);
+  }
+  const auto adjusted = ugm::holm_adjusted(p);
+  for (std::size_t i = 0; i < out.scores.size(); ++i) out.scores[i].p_holm = adjusted[i];
+  return out;
+}
+
+ugm::MisfitSignature quiet_signature(const std::string& id, double p_curve) {
+  ugm::MisfitSignature s;
+  s.experiment = id;
+  s.groups.push_back({"the curve", 10.0, 10, p_curve, p_curve});
+  s.groups.push_back({"Bg", 0.5, 1, 0.48, 0.48});
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("diagnosis verdict: a planted direction raises an alarm, a copy of it drops out once it is taken, noise raises none", "[diagnosis][verdict]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> unit;
+  const int m = 30;
+  Eigen::MatrixXd J(m, 2);
+  Eigen::VectorXd noise(m), planted(m), other(m);
+  for (int k = 0; k < m; ++k) J(k, 0) = 1.0, J(k, 1) = k / double(m), noise(k) = unit(rng), planted(k) = std::sin(k), other(k) = std::cos(3.0 * k);
+  // The data: noise plus 1.5 units of the planted candidate along its direction (not in J's span).
+  const Eigen::VectorXd r = noise - 1.5 * planted;
+  const ugm::Screening s = screening_of(r, J, {other, planted, 2.0 * planted + 0.01 * other});
+  const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.4)};
+  const ugm::AlarmFamily family = ugm::alarm_family(signatures, s);
+  REQUIRE(family.members.size() == 5);
+  CHECK(family.first_candidate == 2);
+  CHECK(family.members[0].name == "a: the curve");
+  CHECK(family.members[3].name == "candidate weakening v1: p1");
+  CHECK(family.any());
+  for (const auto& member : family.members) CHECK(member.p_holm >= member.p_value);
+  const std::vector<std::size_t> alarmed = ugm::alarmed_candidates(s, family);
+  REQUIRE(alarmed.size() == 2);  // the planted one and its near copy, not the unrelated one
+  CHECK((alarmed.front() == 1 || alarmed.front() == 2));
+  CHECK(s.scores[alarmed[0]].test.statistic >= s.scores[alarmed[1]].test.statistic);
+  // Once the first is taken (its direction projected out), the copy explains nothing more.
+  Eigen::MatrixXd with_cause(m, 3);
+  with_cause << J, s.scores[alarmed.front()].sensitivity;
+  CHECK(ugm::still_alarmed(s, r, with_cause, {alarmed.back(), 0}).empty());
+  // With the planted part removed from the residuals too, nothing is alarmed either.
+  CHECK(ugm::still_alarmed(s, noise, J, {0, 1, 2}).empty());
+
+  // Pure noise: nothing named, and the verdict says so.
+  const ugm::Screening quiet = screening_of(noise, J, {other, planted});
+  const ugm::AlarmFamily none = ugm::alarm_family(signatures, quiet);
+  CHECK(ugm::alarmed_candidates(quiet, none).empty());
+  const ugm::DiagnosisVerdict v = ugm::diagnosis_verdict(none, signatures, {});
+  CHECK(v.kind == "no misfit");
+  CHECK(v.text.rfind("no misfit beyond the scatter", 0) == 0);
+}
+
+TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data better than the seed noise", "[diagnosis][verdict]") {
+  CHECK(ugm::predicts_better(12.0, 3.0));
+  CHECK_FALSE(ugm::predicts_better(12.0, -1.0));  // better on average, within the noise
+  CHECK_FALSE(ugm::predicts_better(-2.0, -5.0));
+  ugm::AlarmFamily family;
+  family.members.push_back({"a: the curve", 1e-6, 1e-5});
+  const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 1e-6)};
+  ugm::CauseSummary c{"weakening repeated: max_fractures", "max_fractures", 3.0, 2.0, 4.0, 40.0, 12.0, 20.0, 36.0, 9.0, 3.0, true, true};
+  const ugm::DiagnosisVerdict cause = ugm::diagnosis_verdict(family, signatures, {c});
+  CHECK(cause.kind == "cause");
+  CHECK(cause.text.rfind("cause: weakening repeated: max_fractures = 3 [2, 4]; held-out misfit (chi2) from 40 to 12", 0) == 0);
+  REQUIRE(cause.causes.size() == 1);
+  c.confirmed = false;
+  const ugm::DiagnosisVerdict unexplained = ugm::diagnosis_verdict(family, signatures, {c});
+  CHECK(unexplained.kind == "unexplained");
+  CHECK(unexplained.text.find("a misfit that no candidate explains; its signature:") == 0);
+  CHECK(unexplained.text.find("predicts no better") != std::string::npos);
+  c.held_out = false;
+  CHECK(ugm::diagnosis_verdict(family, signatures, {c}).text.find("no experiment was held out") != std::string::npos);
+}
+
+TEST_CASE("a fit file's objective and record are read back as the fit wrote them, and a bad field is named", "[diagnosis][fit file]") {
+  ugm::ObjectiveSpec spec;
+  spec.level_fractions = {0.2, 0.5, 0.8};
+  spec.max_level_kN = 12.5;
+  spec.use_sieves = true;
+  spec.sieve_floor_percent = 0.4;
+  const ugm::ObjectiveSpec back = ugm::objective_spec_from_json(nlohmann::json::parse(spec.to_json().dump()), "f");
+  CHECK(back.level_fractions == spec.level_fractions);
+  REQUIRE(back.max_level_kN);
+  CHECK(*back.max_level_kN == 12.5);
+  CHECK(back.use_sieves);
+  CHECK(back.sieve_floor_percent == 0.4);
+  CHECK(back.to_json() == spec.to_json());
+  CHECK_THROWS_WITH(ugm::objective_spec_from_json({{"level_fractions", {0.2, 1.5}}}, "fit.json: field 'objective_definition'"),
+                    Catch::Contains("fit.json: field 'objective_definition'.level_fractions: expected fractions in (0, 1), got 1.5"));
+  CHECK_THROWS_WITH(ugm::objective_spec_from_json({{"bg", "yes"}}, "w"), Catch::Contains("w.bg: expected true or false"));
+  // A hand-made parameter file has no record of a fit to diagnose.
+  CHECK_THROWS_WITH(ugm::fit_record_from_file(ugm::test::fixtures / "fit_handmade.json"), Catch::Contains("field 'fitted' missing"));
+}
