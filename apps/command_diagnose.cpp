@@ -55,7 +55,8 @@ void draw_signature(const MisfitSignature& s, const std::filesystem::path& dir, 
   f.name = stem + "_signature_" + s.experiment;
   if (!is_safe_file_stem(f.name)) return;
   f.csv = "observable,z,unit\n";
-  for (const ObservableMisfit& o : s.observables) f.csv += o.name + "," + fixed(o.test.z(), 6) + "," + o.unit + "\n";
+  for (const ObservableMisfit& o : s.observables)
+    if (!o.says_nothing()) f.csv += o.name + "," + fixed(o.test.z(), 6) + "," + o.unit + "\n";
   f.script_body = "set title " + gnuplot_string(s.verdict()) + " noenhanced font 'Sans,8'\n"
                   "set ylabel 'z = (simulated - measured) / noise'\nset style fill solid 0.6\nset boxwidth 0.7\nset xtics rotate by -60 noenhanced\n"
                   "set yrange [*:*]\nset key off\n"
@@ -118,9 +119,11 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
          << fixed(d.alarms.members[member].p_holm, 2) << (d.alarms.members[member].alarm() ? " **alarm**" : "") << " |\n";
       ++member;
     }
-  md << "\nPer observable (z beyond +-2 in bold):\n\n| experiment | observable | simulated | measured | noise sd | z |\n|---|---|---|---|---|---|\n";
+  md << "\nPer observable (z beyond +-2 in bold; sieve classes nothing moved in or out of left out):\n\n"
+        "| experiment | observable | simulated | measured | noise sd | z |\n|---|---|---|---|---|---|\n";
   for (const MisfitSignature& s : d.signatures)
     for (const ObservableMisfit& o : s.observables) {
+      if (o.says_nothing()) continue;
       const double sd = std::sqrt(std::pow(o.test.seed_sd_of_mean, 2) + std::pow(o.test.measured_sd_of_mean, 2) + std::pow(o.test.parameter_sd, 2));
       const bool big = std::abs(o.test.z()) > 2.0;
       md << "| " << s.experiment << " | " << o.name << " (" << o.unit << ") | " << fixed(o.test.simulated, 4) << " | " << fixed(o.test.measured, 4)

@@ -105,6 +105,19 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
              (left.empty() ? "" : "; still beyond the noise once it is taken, not refitted: " + left);
     return v;
   }
+  // Only candidate scores alarmed, and none of them predicts the held-out data better: the
+  // calibration data lean towards an extension that cross-validation does not bear out, and no
+  // observable misses beyond the noise. That is no misfit (the note says what did not hold up).
+  bool signature_alarm = false;
+  for (std::size_t i = 0; i < family.first_candidate && i < family.members.size(); ++i) signature_alarm = signature_alarm || family.members[i].alarm();
+  bool judged = !named.empty();
+  for (const CauseSummary& c : named) judged = judged && c.held_out;
+  if (!signature_alarm && judged) {
+    v.kind = "no misfit";
+    v.text = "no misfit beyond the scatter: no observable misses beyond the noise, and the candidates the scores alarmed on do not "
+             "hold up on the held-out experiments (" + unconfirmed + ")";
+    return v;
+  }
   std::string signature;
   for (const MisfitSignature& s : signatures)
     for (const std::string& g : s.beyond_noise()) signature += (signature.empty() ? "" : ", ") + s.experiment + ": " + g;

@@ -69,6 +69,10 @@ struct DiagnosisVerdict {
   nlohmann::ordered_json to_json() const;
 };
 // still_alarmed: candidates that still raise an alarm once the cause is taken (not refitted).
+// Kinds: "cause" when a refitted candidate predicts better; "no misfit" when nothing alarms, or
+// when only candidate scores alarm and every one of them, judged on held-out data, predicts no
+// better (an in-sample lean that cross-validation does not bear out); "unexplained" otherwise (a
+// signature group beyond the noise, or alarms with nothing held out to judge them on).
 DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
                                    const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed = {});
 

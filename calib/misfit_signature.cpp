@@ -137,14 +137,13 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
   curve.p_value = gsl_cdf_chisq_Q(curve.statistic, double(curve.dof));
   out.groups.push_back(curve);
   GroupTest bg{"Bg"}, sieves{"the sieves"};
-  // A class nothing moved in or out of (zero in every run and repetition) says nothing. The
-  // changes of the classes sum to zero (the mass is conserved), so one class repeats the others:
+  // A class nothing moved in or out of says nothing (says_nothing). The changes of the classes sum to zero (the mass is conserved), so one class repeats the others:
   // the coarsest that moved is left out. What is left of two classes is Bg again (equal spheres
   // break into the next class only), so the sieves are a test of their own from three on.
   std::vector<const ObservableMisfit*> moved;
   for (const ObservableMisfit& o : out.observables) {
     if (o.name == "Bg") bg.statistic = o.test.z() * o.test.z(), bg.dof = 1;
-    if (o.unit == "points" && (o.test.simulated != 0.0 || o.test.measured != 0.0 || o.test.seed_sd_of_mean != 0.0)) moved.push_back(&o);
+    if (o.unit == "points" && !o.says_nothing()) moved.push_back(&o);
   }
   if (moved.size() >= 3)
     for (std::size_t i = 0; i + 1 < moved.size(); ++i)  // classes pan first: the last moved is the coarsest

@@ -24,6 +24,8 @@ struct ObservableMisfit {
   std::string unit;  // mm, %, points
   MisfitTest test;
   double p_value = 1.0;  // two-sided, normal: a reading aid; the verdict is the groups'
+  // A sieve class nothing moved in or out of (zero in every run and repetition) says nothing.
+  bool says_nothing() const { return unit == "points" && test.simulated == 0.0 && test.measured == 0.0 && test.seed_sd_of_mean == 0.0; }
 };
 
 // The observables are judged in groups, since the levels of one curve move together (a soft

@@ -83,6 +83,7 @@ TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data be
   CHECK_FALSE(ugm::predicts_better(-2.0, -5.0));
   ugm::AlarmFamily family;
   family.members.push_back({"a: the curve", 1e-6, 1e-5});
+  family.first_candidate = 1;  // the curve is a signature group: an observable misses
   const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 1e-6)};
   ugm::CauseSummary c{"weakening repeated: max_fractures", "max_fractures", 3.0, 2.0, 4.0, 40.0, 12.0, 20.0, 36.0, 9.0, 3.0, true, true};
   const ugm::DiagnosisVerdict cause = ugm::diagnosis_verdict(family, signatures, {c});
@@ -96,6 +97,18 @@ TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data be
   CHECK(unexplained.text.find("predicts no better") != std::string::npos);
   c.held_out = false;
   CHECK(ugm::diagnosis_verdict(family, signatures, {c}).text.find("no experiment was held out") != std::string::npos);
+  // Only a candidate's score alarmed, and its refit predicts no better: no observable misses, and
+  // cross-validation does not bear the lean out, so no misfit (with a note of what did not hold up).
+  ugm::AlarmFamily lean;
+  lean.members.push_back({"a: the curve", 0.4, 0.8});
+  lean.members.push_back({"candidate weakening repeated: max_fractures", 1e-4, 4e-3});
+  lean.first_candidate = 1;
+  c.held_out = true;
+  const ugm::DiagnosisVerdict no_cause = ugm::diagnosis_verdict(lean, signatures, {c});
+  CHECK(no_cause.kind == "no misfit");
+  CHECK(no_cause.text.find("do not hold up on the held-out experiments (weakening repeated: max_fractures fits it") != std::string::npos);
+  c.held_out = false;  // with nothing held out the lean cannot be judged: it stays an alarm
+  CHECK(ugm::diagnosis_verdict(lean, signatures, {c}).kind == "unexplained");
 }
 
 TEST_CASE("a fit file's objective and record are read back as the fit wrote them, and a bad field is named", "[diagnosis][fit file]") {
