@@ -139,8 +139,12 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
       continue;
     }
     md << "| " << c.candidate.label() << " | " << fixed(c.test.statistic) << " | " << fixed(c.test.p_value, 2) << " | " << fixed(m.p_holm, 2)
-       << (m.alarm() ? " **alarm**" : "") << " | " << fixed(100.0 * c.test.absorbed_share, 3) << " % | " << fixed(c.test.step) << " +- "
-       << fixed(c.test.step_stderr) << " |\n";
+       << (m.alarm() ? " **alarm**" : "") << " | ";
+    // A candidate that moves no residual is not absorbed: these data do not see it at all.
+    if (c.sensitivity.size() == 0 || c.sensitivity.norm() == 0.0)
+      md << "not seen: no residual moves | |\n";
+    else
+      md << fixed(100.0 * c.test.absorbed_share, 3) << " % | " << fixed(c.test.step) << " +- " << fixed(c.test.step_stderr) << " |\n";
   }
   md << "\n## Refitted candidates and their confirmation\n\n";
   if (d.confirmations.empty()) md << "None refitted: no candidate's score raises an alarm.\n";
