@@ -288,12 +288,11 @@ void add_diagnose_command(CLI::App& app) {
   cmd->add_option("--name", o->name, "report stem: diagnosis_<name>.md (default: the calibration set's name)");
   cmd->add_flag("--json", o->json, "print the diagnosis file on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
-  cmd->callback([o, cmd] {
+  cmd->callback([o] {
     std::string command_line = "ugmcalib diagnose --params " + o->params;
     for (const std::string& e : o->experiments) command_line += " --experiment " + e;
     if (o->candidates != "all") command_line += " --candidates " + o->candidates;
     if (o->spec.seeds > 0) command_line += " --seeds " + std::to_string(o->spec.seeds);
-    (void)cmd;
     run(*o, command_line);
   });
 }

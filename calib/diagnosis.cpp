@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -299,13 +300,14 @@ Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, 
     conf.fit = run_fit(database, calibration, fs);
     out.runs_simulated += conf.fit.runs_simulated, out.runs_reused += conf.fit.runs_reused;
     for (const auto& id : conf.fit.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
-    if (conf.interval_method.rfind("the extended fit", 0) == 0) {
+    const bool candidate_searched = std::find(fs.fit.begin(), fs.fit.end(), c.parameter) != fs.fit.end();
+    if (candidate_searched) {
       const auto& row = conf.fit.json["parameters"][c.parameter];
       conf.value = row["value"].get<double>();
       if (row["ci95"].is_array()) conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
       else conf.low = d->search_lower, conf.high = d->search_upper;  // not identifiable: the whole range
     }
-    double variance = 0.0;
+    double half_width_squared = 0.0;  // the experiments' jackknife intervals added in quadrature (one t, the same K)
     for (std::size_t e = n_calibration; e < experiments.size(); ++e) {
       say("predicting " + experiments[e].id + " with the extended fit");
       SeedRuns after = simulate_seed_pairs(database, experiments[e], conf.fit.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
@@ -314,11 +316,9 @@ Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, 
                                                objective_spec, base.runs[e].runs, after.runs, out.calibration));
       const HeldOutComparison& h = conf.held_out.back();
       conf.chi2_gain += h.chi2_gain;
-      const double t = K >= 3 ? gsl_cdf_tdist_Pinv(0.975, double(K - 1)) : 1.0;
-      variance += std::pow((h.gain_high - h.gain_low) / (2.0 * t), 2);
+      half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
     }
-    const double t = K >= 3 ? gsl_cdf_tdist_Pinv(0.975, double(K - 1)) : 0.0;
-    conf.gain_low = conf.chi2_gain - t * std::sqrt(variance), conf.gain_high = conf.chi2_gain + t * std::sqrt(variance);
+    conf.gain_low = conf.chi2_gain - std::sqrt(half_width_squared), conf.gain_high = conf.chi2_gain + std::sqrt(half_width_squared);
     CauseSummary s{c.label(), c.parameter, conf.value, conf.low, conf.high};
     for (const HeldOutComparison& h : conf.held_out) {
       s.chi2_before += h.before.chi2, s.chi2_after += h.after.chi2;
@@ -338,9 +338,9 @@ Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, 
     // A cause is taken: what is left is judged at the extended fit, every experiment's residuals
     // there (runs recorded by its fit and its predictions) with the cause's direction projected out.
     // What still raises an alarm is reported, not refitted (one cause per diagnosis).
-    JointObjective reread = objective.read_as(extended);
-    const bool instrument = c.role == "instrument";
-    const Residuals& at_extended = (instrument ? reread : objective).evaluate(extended, landed, instrument).residuals;
+    std::optional<JointObjective> reread;  // an instrument cause reads the record anew
+    if (c.role == "instrument") reread.emplace(objective.read_as(extended));
+    const Residuals& at_extended = (reread ? *reread : objective).evaluate(extended, landed, reread.has_value()).residuals;
     Eigen::MatrixXd J(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
     J << out.screening.base_directions, score.sensitivity;
     const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(at_extended.values.data(), static_cast<Eigen::Index>(at_extended.values.size()));
