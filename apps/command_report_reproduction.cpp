@@ -5,7 +5,6 @@
 // experiment, and one run of it at the experiment's own (the paper's) head speed.
 
 #include <CLI/CLI.hpp>
-#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_statistics_double.h>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +22,7 @@
 #include "apps/experiment_loading.hpp"
 #include "apps/reproduction_figures.hpp"
 #include "calib/paper_findings.hpp"
+#include "calib/paper_verdicts.hpp"
 #include "calib/run_database.hpp"
 #include "calib/seed_scatter.hpp"
 #include "calib/validation.hpp"
@@ -168,20 +168,20 @@ void run(const ReproductionOptions& o) {
     for (const auto& x : found) {
       const double rms = x.validation.json["curve_error_rms_percent"].get<double>();
       text += std::string(text.empty() ? "" : "; ") + x.experiment->id + " rms " + fmt("%.0f", rms) + " %";
-      const bool excepted = graded(*x.experiment) && x.experiment->pmax_kN > 40.0;
-      if (!excepted) holds = holds && rms <= 15.0;
+      if (!paper_verdict::is_dense_exception(graded(*x.experiment), x.experiment->pmax_kN))
+        holds = holds && paper_verdict::curve_within_about_10_percent(rms);
     }
     rows.push_back({"P_z(u_z) within about 10 % of the measurements in all cases except dense above 40 kN",
                     text + " (rms of the relative error of the seed-mean force on the measured mean, over the band)", verdict(holds)});
   }
   for (const auto& x : found) {
-    if (!(graded(*x.experiment) && x.experiment->pmax_kN > 40.0)) continue;
+    if (!paper_verdict::is_dense_exception(graded(*x.experiment), x.experiment->pmax_kN)) continue;
     const double signed_error = x.validation.json["curve_error_mean_signed_percent"].get<double>();
     rows.push_back({"Dense above 40 kN the model is too stiff, by about 20 % at 50 kN",
                     x.experiment->id + ": mean signed force error " + fmt("%+.0f", signed_error) + " %, largest " +
                         fmt("%+.0f", x.validation.json["curve_error_max_percent"].get<double>()) + " % at " +
                         fmt("%.2f", x.validation.json["curve_error_max_at_mm"].get<double>()) + " mm",
-                    verdict(signed_error >= 10.0 && signed_error <= 30.0)});
+                    verdict(paper_verdict::too_stiff_by_about_20_percent(signed_error))});
   }
   {
     std::string text;
@@ -189,7 +189,7 @@ void run(const ReproductionOptions& o) {
     for (const auto& x : found) {
       const double d = x.bg_sim() - x.bg_meas();
       text += std::string(text.empty() ? "" : "; ") + x.experiment->id + " " + fmt("%+.2f", d);
-      holds = holds && std::abs(d) <= ((graded(*x.experiment) && x.experiment->pmax_kN > 40.0) ? 1.5 : 0.5);
+      holds = holds && paper_verdict::bg_within_limit(d, paper_verdict::is_dense_exception(graded(*x.experiment), x.experiment->pmax_kN));
     }
     rows.push_back({"Bg within 0.5 percentage points of the test, except dense_50kN (1.2)", "simulated minus measured Bg (points): " + text,
                     verdict(holds)});
@@ -207,11 +207,11 @@ void run(const ReproductionOptions& o) {
       const double sim = hi->bg_sim() / lo->bg_sim(), meas = hi->bg_meas() / lo->bg_meas();
       text += std::string(text.empty() ? "" : "; ") + fam + " " + fmt("%.0f", lo->experiment->pmax_kN) + " -> " + fmt("%.0f", hi->experiment->pmax_kN) +
               " kN: x" + fmt("%.2f", sim) + " simulated, x" + fmt("%.2f", meas) + " measured";
-      holds = holds && sim >= 1.5 && sim <= 2.7;
+      holds = holds && paper_verdict::roughly_doubles(sim);
       any = true;
     }
     rows.push_back({"Bg roughly doubles when Pmax rises by 15 kN, for both gradations", any ? text : "needs two loads of one gradation",
-                    any ? verdict(holds) + " (x1.5 to x2.7 counted as roughly double)" : "not tested"});
+                    any ? verdict(holds) + " (x" + fmt("%g", paper_verdict::doubling_low) + " to x" + fmt("%g", paper_verdict::doubling_high) + " counted as roughly double)" : "not tested"});
   }
   {
     const ExperimentFindings *single = nullptr, *dense = nullptr;
@@ -223,7 +223,7 @@ void run(const ReproductionOptions& o) {
                       "at " + fmt("%.0f", single->experiment->pmax_kN) + " kN: Bg dense/single " + fmt("%.2f", dense->bg_sim() / single->bg_sim()) +
                           " simulated (" + fmt("%.2f", dense->bg_sim()) + " / " + fmt("%.2f", single->bg_sim()) + " %), " +
                           fmt("%.2f", dense->bg_meas() / single->bg_meas()) + " measured",
-                      verdict(dense->bg_sim() < 0.7 * single->bg_sim()) + " (below 0.7 counted as much less)"});
+                      verdict(paper_verdict::breaks_much_less(dense->bg_sim() / single->bg_sim())) + " (below " + fmt("%g", paper_verdict::much_less_below_ratio) + " counted as much less)"});
     else
       rows.push_back({"Dense breaks much less than single size", "needs a single-size and a dense test at one load", "not tested"});
   }
@@ -233,8 +233,13 @@ void run(const ReproductionOptions& o) {
     std::sort(sim.begin(), sim.end(), [](auto a, auto b) { return a->bg_sim() < b->bg_sim(); });
     std::sort(meas.begin(), meas.end(), [](auto a, auto b) { return a->bg_meas() < b->bg_meas(); });
     std::string s, m;
-    for (std::size_t k = 0; k < sim.size(); ++k) s += (k ? " < " : "") + sim[k]->experiment->id, m += (k ? " < " : "") + meas[k]->experiment->id;
-    rows.push_back({"The ranking of the cases by Bg is the same in model and test", "simulated " + s + "; measured " + m, verdict(sim == meas)});
+    std::vector<std::string> sim_order, meas_order;
+    for (std::size_t k = 0; k < sim.size(); ++k) {
+      s += (k ? " < " : "") + sim[k]->experiment->id, m += (k ? " < " : "") + meas[k]->experiment->id;
+      sim_order.push_back(sim[k]->experiment->id), meas_order.push_back(meas[k]->experiment->id);
+    }
+    rows.push_back({"The ranking of the cases by Bg is the same in model and test", "simulated " + s + "; measured " + m,
+                    verdict(paper_verdict::same_ranking(sim_order, meas_order))});
   }
   {
     std::string text;
@@ -243,14 +248,17 @@ void run(const ReproductionOptions& o) {
     for (const auto& x : found) {
       text += std::string(text.empty() ? "" : "; ") + x.experiment->id + " b = " + fmt("%.2f", x.exponent) + ", largest drop " +
               fmt("%.2f", x.largest_drop_kN) + " kN";
-      parabolic = parabolic && x.exponent >= 1.5 && x.exponent <= 2.5;
+      parabolic = parabolic && paper_verdict::roughly_parabolic(x.exponent);
       if (x.experiment->id == fitted_id || (!graded(*x.experiment) && std::isnan(single_drop))) single_drop = x.largest_drop_kN;
       if (graded(*x.experiment)) dense_drop = std::isnan(dense_drop) ? x.largest_drop_kN : std::max(dense_drop, x.largest_drop_kN);
     }
-    const bool jumps = single_drop >= 2.0 && single_drop <= 6.0 && (std::isnan(dense_drop) || dense_drop < 0.5 * single_drop);
+    const bool jumps = paper_verdict::jumps_as_the_paper(single_drop, dense_drop);
     rows.push_back({"Curves roughly parabolic with jumps (about 4 kN for single size) from breakage; much smaller jumps for dense",
                     text + " (b: exponent of P = a u^b from 10 to 90 % of Pmax; drops: mean over seeds of each run's largest)",
-                    "parabolic: " + verdict(parabolic) + " (1.5 <= b <= 2.5); jumps: " + verdict(jumps) + " (single 2-6 kN, dense below half of it)"});
+                    "parabolic: " + verdict(parabolic) + " (" + fmt("%g", paper_verdict::parabolic_low) + " <= b <= " + fmt("%g", paper_verdict::parabolic_high) +
+                        "); jumps: " + verdict(jumps) + " (single " + fmt("%g", paper_verdict::single_jump_low_kN) + "-" +
+                        fmt("%g", paper_verdict::single_jump_high_kN) + " kN, dense below " + fmt("%g", paper_verdict::dense_jump_below_share) +
+                        " of it)"});
   }
   {
     auto e_of = [&](const std::string& name) -> const ParameterSensitivity& {
@@ -261,50 +269,34 @@ void run(const ReproductionOptions& o) {
     const std::string to = " to " + fmt("%g", sensitivity.initial_force_kN) + " kN";
     rows.push_back({"E controls the initial stiffness", "elasticity of the secant stiffness" + to + ": E " + el(E.initial_stiffness) + ", sigma_w " +
                                                             el(S.initial_stiffness) + ", Cw " + el(C.initial_stiffness),
-                    verdict(std::abs(E.initial_stiffness.value) > std::abs(S.initial_stiffness.value) &&
-                            std::abs(E.initial_stiffness.value) > std::abs(C.initial_stiffness.value) &&
-                            std::abs(E.initial_stiffness.value) > 2.0 * E.initial_stiffness.stderr_)});
+                    verdict(paper_verdict::controls(E.initial_stiffness, {S.initial_stiffness, C.initial_stiffness}))});
     rows.push_back({"sigma_w controls the amount of breakage (Bg) and barely the curve",
                     "elasticity of Bg: sigma_w " + el(S.bg) + ", E " + el(E.bg) + ", Cw " + el(C.bg) + "; of the stiffness above " +
                         fmt("%g", sensitivity.initial_force_kN) + " kN: sigma_w " + el(S.upper_stiffness),
-                    verdict(std::abs(S.bg.value) > std::abs(E.bg.value) && std::abs(S.bg.value) > std::abs(C.bg.value) &&
-                            std::abs(S.upper_stiffness.value) < 0.5 * std::abs(S.bg.value))});
+                    verdict(paper_verdict::sigma_w_controls_bg(S, E, C))});
     rows.push_back({"Cw controls the curve above about 5 kN and barely Bg",
                     "elasticity of the secant stiffness from " + fmt("%g", sensitivity.initial_force_kN) + " kN to Pmax: Cw " + el(C.upper_stiffness) +
                         ", E " + el(E.upper_stiffness) + ", sigma_w " + el(S.upper_stiffness) + "; Cw on the initial stiffness " +
                         el(C.initial_stiffness) + ", on Bg " + el(C.bg),
-                    [&] {
-                      const bool acts_above = std::abs(C.upper_stiffness.value) > std::abs(C.initial_stiffness.value) &&
-                                              std::abs(C.upper_stiffness.value) > 2.0 * C.upper_stiffness.stderr_;
-                      const bool barely_bg = std::abs(C.bg.value) < 0.5 * std::abs(S.bg.value);
-                      if (!(acts_above && barely_bg)) return std::string("no");
-                      if (std::abs(E.upper_stiffness.value) > std::abs(C.upper_stiffness.value))
-                        return std::string("partly: Cw acts above ") + fmt("%g", sensitivity.initial_force_kN) +
-                               " kN more than below and barely on Bg, but E moves that part of the curve more";
-                      return std::string("yes");
-                    }()});
+                    paper_verdict::cw_controls_upper_curve(C, E, S, sensitivity.initial_force_kN)});
   }
   {
     const auto& levels = scatter.json["by_m"];
     const double sd_first = levels.front()["bg_percent"]["sd"].get<double>(), sd_last = levels.back()["bg_percent"]["sd"].get<double>();
-    const double ratio = sd_first / sd_last;
-    // 95 % interval of a ratio of two sample sds (normal seeds): sqrt of the F quantiles.
-    const double dof = scatter_spec.seeds - 1.0;
-    const double lo = ratio / std::sqrt(gsl_cdf_fdist_Pinv(0.975, dof, dof)), hi = ratio / std::sqrt(gsl_cdf_fdist_Pinv(0.025, dof, dof));
+    const paper_verdict::SdRatio r = paper_verdict::sd_ratio_interval(sd_first, sd_last, scatter_spec.seeds);
     const double m_first = levels.front()["m"].get<double>(), m_last = levels.back()["m"].get<double>();
     rows.push_back({"Seed scatter of Bg falls fast with m: about 4x lower at m = 3.87 than at m = 2 (four seeds each)",
                     "sd of Bg over " + std::to_string(scatter_spec.seeds) + " strength seeds: " + fmt("%.3f", sd_first) + " at m = " + fmt("%g", m_first) + ", " +
-                        fmt("%.3f", sd_last) + " at m = " + fmt("%g", m_last) + ": ratio " + fmt("%.2f", ratio) + ", 95 % interval [" + fmt("%.2f", lo) + ", " +
-                        fmt("%.2f", hi) + "]",
-                    ratio > 1.0 && lo <= 4.0 && 4.0 <= hi ? "partly: it falls; 4x is inside the interval, the point estimate is " + fmt("%.1f", ratio) + "x"
-                                                          : verdict(ratio >= 3.0 && ratio <= 5.0)});
+                        fmt("%.3f", sd_last) + " at m = " + fmt("%g", m_last) + ": ratio " + fmt("%.2f", r.ratio) + ", 95 % interval [" + fmt("%.2f", r.low) + ", " +
+                        fmt("%.2f", r.high) + "]",
+                    paper_verdict::scatter_falls_as_the_paper(r)});
   }
   {
     std::string text;
     bool top = true;
     for (const auto& x : found) {
       text += std::string(text.empty() ? "" : "; ") + x.experiment->id + " " + fmt("%.0f", x.fractures.upper_half_percent) + " %";
-      top = top && x.fractures.upper_half_percent > 50.0;
+      top = top && paper_verdict::mostly(x.fractures.upper_half_percent);
     }
     rows.push_back({"Fractured particles sit mostly near the top", "share of the fractured particles in the upper half: " + text, verdict(top)});
     std::string coarse_text;
@@ -313,11 +305,11 @@ void run(const ReproductionOptions& o) {
       if (!graded(*x.experiment)) continue;
       double from_coarse = 0.0, specimen = 0.0;
       for (std::size_t c = 0; c < x.fractures.class_lower_mm.size(); ++c)
-        if (x.fractures.class_lower_mm[c] >= 11.2 - 1e-9) from_coarse += x.fractures.fractured_volume_share_percent[c],
+        if (x.fractures.class_lower_mm[c] >= paper_verdict::coarse_fraction_from_mm - 1e-9) from_coarse += x.fractures.fractured_volume_share_percent[c],
                                                                         specimen += x.fractures.specimen_volume_share_percent[c];
       coarse_text += std::string(coarse_text.empty() ? "" : "; ") + x.experiment->id + " " + fmt("%.0f", from_coarse) + " % (the fraction is " +
                      fmt("%.0f", specimen) + " % of the specimen)";
-      coarse = coarse && from_coarse > 50.0;
+      coarse = coarse && paper_verdict::mostly(from_coarse);
       any = true;
     }
     rows.push_back({"In dense specimens most broken volume comes from the 11.2-16 mm fraction",
@@ -331,7 +323,7 @@ void run(const ReproductionOptions& o) {
       text += "; at " + fmt("%g", fitted->rate_mm_per_s) + " mm/s on " + fitted_id + " (seed 1): " + fmt("%.1e", paper_rate_inertial) +
               " at the first fracture, largest after the preload " + fmt("%.1e", paper_rate_max_inertial);
     rows.push_back({"Inertial number below 2e-5 at the onset of breakage at the paper's loading rate", text,
-                    o.paper_rate ? verdict(paper_rate_inertial < 2e-5) : "not tested (--no-paper-rate)"});
+                    o.paper_rate ? verdict(paper_verdict::quasi_static_at_onset(paper_rate_inertial)) : "not tested (--no-paper-rate)"});
   }
   rows.push_back({"The remaining misfit comes from Cw identified on single size alone, and from the simplistic fragment redistribution (not tested there)",
                   "see the curve and Bg rows of the dense experiments; the data here were made by this model at one Cw for every gradation",

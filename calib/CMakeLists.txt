@@ -27,5 +27,6 @@ add_library(ugm_calib
   validation.cpp
   seed_scatter.cpp
   curve_scatter.cpp
-  paper_findings.cpp)
+  paper_findings.cpp
+  paper_verdicts.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_io GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)
