@@ -3,17 +3,21 @@
 // and LAMMPS compress in ../shared/peers/ (D_settled_particles.csv), so the figure stands beside
 // theirs in ../shared/peers/RESULTS.md. Not a test.
 //
-// usage: bench_compression [PACKING.csv] [STEPS]   (also: any packing file of ours)
+// usage: bench_compression [PACKING.csv] [STEPS] [THREADS,...] [ROUNDS]   (also: any packing file of
+//        ours; defaults 2000 steps, threads 1,2, 5 rounds; speed-ups are against the first count)
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "bench/machine_info.hpp"
 #include "core/build_version.hpp"
@@ -27,6 +31,22 @@
 int main(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : "../shared/peers/data/D_settled_particles.csv";
   const long steps = argc > 2 ? std::atol(argv[2]) : 2000;
+  const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
+  if (repeats < 1) {
+    std::fprintf(stderr, "bench_compression: rounds %s: a whole number >= 1 expected\n", argv[4]);
+    return 2;
+  }
+  std::vector<int> thread_counts;
+  for (std::string list = argc > 3 ? argv[3] : "1,2"; !list.empty();) {
+    const std::size_t comma = list.find(',');
+    thread_counts.push_back(std::atoi(list.substr(0, comma).c_str()));
+    list = comma == std::string::npos ? "" : list.substr(comma + 1);
+  }
+  for (int t : thread_counts)
+    if (t < 1) {
+      std::fprintf(stderr, "bench_compression: thread counts '%s': whole numbers >= 1 expected\n", argv[3]);
+      return 2;
+    }
   const ugm::Packing packing = ugm::read_packing_csv(file);
   std::printf("machine: %s, %u hardware threads; build %s\n", ugm::bench::cpu_model().c_str(), std::thread::hardware_concurrency(),
               ugm::build_version());
@@ -37,9 +57,17 @@ int main(int argc, char** argv) {
     top = std::max(top, packing.z_m[i] + packing.radius_m[i]), d_min = std::min(d_min, 2 * packing.radius_m[i]);
   const ugm::WeibullFailure failure({300e6, 3.87});
   const ugm::StiffnessReduction weakening(0.3);
-  double single_thread_rate = 0.0;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
+  // One system per thread count, stepped in turn, `repeats` rounds of `steps` steps: the rounds of
+  // each count are interleaved with the others', so the machine's drift (this VM's speed wanders by
+  // 30 % within a minute) falls on all alike. Best and median of the rounds are printed.
+  struct Case {
+    int threads;
+    std::unique_ptr<ugm::DemSystem> system;
+    double dt_s;
+    std::vector<double> seconds;
+  };
+  std::vector<Case> cases;
+  for (int threads : thread_counts) {
     ugm::Particles particles;
     for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
       const double r = packing.radius_m[i];
@@ -47,25 +75,36 @@ int main(int argc, char** argv) {
     }
     ugm::MaterialParameters material;
     // The head starts 0.1 mm into the top layer and moves down at 20 mm/s, as the peers' D case.
-    ugm::DemSystem system(std::move(particles), material, ugm::Mould{0.05, top - 0.1e-3, -20e-3, true},
-                          std::min(1e-3, 0.25 * d_min));
+    auto system = std::make_unique<ugm::DemSystem>(std::move(particles), material, ugm::Mould{0.05, top - 0.1e-3, -20e-3, true},
+                                                   std::min(1e-3, 0.25 * d_min));
     ugm::SeededRandom random(1);
     std::vector<double> quantiles(packing.radius_m.size());
     for (double& u : quantiles) u = random.uniform_open();
-    system.enable_failure(failure, weakening, quantiles);
-    const auto dt = ugm::stable_time_step(system.particles(), material);
-    for (int k = 0; k < 200; ++k) system.step(dt.time_step_s);  // warm up
-    const auto start = std::chrono::steady_clock::now();
-    for (long k = 0; k < steps; ++k) system.step(dt.time_step_s);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double rate = double(packing.radius_m.size()) * steps / seconds;
-    if (threads == 1) single_thread_rate = rate;
-    std::printf("threads %d: %ld steps of %.3g s (safety %.2f) in %.2f s: %.3g particle-steps/s, %.1f us/step, "
-                "%zu contacts, %llu rebuilds, head force %.1f N%s\n",
-                threads, steps, dt.time_step_s, dt.safety_factor, seconds, rate, 1e6 * seconds / steps,
-                system.contact_count(), static_cast<unsigned long long>(system.neighbour_rebuilds()),
-                system.wall_forces().head_N,
-                threads == 2 ? (", speed-up " + std::to_string(rate / single_thread_rate).substr(0, 4)).c_str() : "");
+    system->enable_failure(failure, weakening, quantiles);
+    const auto dt = ugm::stable_time_step(system->particles(), material);
+    if (cases.empty()) std::printf("time step %.3g s (safety %.2f); %d rounds of %ld steps per thread count, interleaved\n", dt.time_step_s, dt.safety_factor, repeats, steps);
+    omp_set_num_threads(threads);
+    for (int k = 0; k < 200; ++k) system->step(dt.time_step_s);  // warm up
+    cases.push_back({threads, std::move(system), dt.time_step_s, {}});
+  }
+  for (int round = 0; round < repeats; ++round)
+    for (Case& c : cases) {
+      omp_set_num_threads(c.threads);
+      const auto start = std::chrono::steady_clock::now();
+      for (long k = 0; k < steps; ++k) c.system->step(c.dt_s);
+      c.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  const double n = double(packing.radius_m.size());
+  double first_best = 0.0, first_median = 0.0;
+  for (Case& c : cases) {
+    std::sort(c.seconds.begin(), c.seconds.end());
+    const double best = n * steps / c.seconds.front(), median = n * steps / c.seconds[c.seconds.size() / 2];
+    if (first_best == 0.0) first_best = best, first_median = median;
+    std::printf("threads %d: particle-steps/s best %.3g, median %.3g (%.1f us/step best); %zu contacts, %llu rebuilds, head force %.1f N",
+                c.threads, best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(),
+                static_cast<unsigned long long>(c.system->neighbour_rebuilds()), c.system->wall_forces().head_N);
+    if (&c != &cases.front()) std::printf("; against %d thread(s): x%.2f best, x%.2f median", cases.front().threads, best / first_best, median / first_median);
+    std::printf("\n");
   }
   std::printf("peers on this packing (../shared/peers/RESULTS.md, D compress, best): LIGGGHTS 1.07e7 (1 rank), 1.74e7 (2 ranks);"
               " LAMMPS 8.14e6, 1.34e7 particle-steps/s at dt 2.564e-7 s\n");

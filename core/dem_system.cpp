@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -22,16 +24,12 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 }  // namespace
 
 // An open wall contact loses its history (MODEL.md §3). Most particles touch no wall in most steps:
-// write the record only when there is something to clear, so the idle ones cost a read.
-void DemSystem::clear_wall_contact(WallContact& contact) {
-  if (contact.max_overlap_m != 0.0 || contact.normal_force_N != 0.0 || contact.tangential_stiffness != 0.0 ||
-      contact.breaks)
-    contact = WallContact{};
+// the record is written only when its flag says there is something to clear.
+void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
+  if (!wall_has_history_[wall][i]) return;
+  walls_[wall][i] = WallContact{};
+  wall_has_history_[wall][i] = 0;
 }
-
-namespace {
-
-}  // namespace
 
 DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
     : particles_(std::move(particles)),
@@ -43,6 +41,7 @@ DemSystem::DemSystem(Particles particles, const MaterialParameters& material, co
   if (!(skin_m > 0.0)) throw std::invalid_argument("DemSystem: Verlet skin must be positive");
   const std::size_t n = particles_.size();
   for (auto& wall : walls_) wall.assign(n, WallContact{});
+  for (auto& flags : wall_has_history_) flags.assign(n, 0);
   wall_radius_factor_.assign(n, 0.0);
   for (std::uint32_t i = 0; i < n; ++i) wall_laws_.push_back(wall_law(i));
   rebuild_neighbours();
@@ -83,7 +82,7 @@ void DemSystem::enable_failure(const FailureLaw& failure, const Weakening& weake
 void DemSystem::set_law_scale(double scale) {
   if (!(scale > 0.0 && scale <= 1.0)) throw std::invalid_argument("set_law_scale: scale must lie in (0, 1]");
   law_scale_ = scale;
-  for (auto& pair : pairs_) pair.law = pair_law(pair.i, pair.j);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) pairs_[k].law = pair_law(pair_i_[k], pair_j_[k]);
   for (std::uint32_t i = 0; i < particles_.size(); ++i) wall_laws_[i] = wall_law(i);
   forget_contact_histories();
 }
@@ -96,6 +95,7 @@ void DemSystem::forget_contact_histories() {
   }
   for (auto& wall : walls_)
     for (auto& contact : wall) contact = WallContact{};
+  for (auto& flags : wall_has_history_) std::fill(flags.begin(), flags.end(), 0);
 }
 
 void DemSystem::set_friction(double particle_friction, double wall_friction) {
@@ -113,33 +113,42 @@ void DemSystem::set_skin(double skin_m) {
 
 void DemSystem::rebuild_neighbours() {
   const std::vector<CandidatePair> candidates = find_candidate_pairs(particles_, skin_m_);
+  if (candidates.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    throw std::length_error("DemSystem: " + std::to_string(candidates.size()) + " candidate pairs, more than the incidence index holds");
   std::vector<PairContact> rebuilt;
+  std::vector<std::uint32_t> rebuilt_i, rebuilt_j;
+  std::vector<std::uint8_t> rebuilt_flags;
   rebuilt.reserve(candidates.size());
+  rebuilt_i.reserve(candidates.size()), rebuilt_j.reserve(candidates.size()), rebuilt_flags.reserve(candidates.size());
   // Both lists are sorted by (i, j): a merge keeps every surviving contact's history.
   std::size_t old = 0;
   for (const CandidatePair& c : candidates) {
-    while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
-    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) {
+    while (old < pairs_.size() && (pair_i_[old] < c.i || (pair_i_[old] == c.i && pair_j_[old] < c.j))) ++old;
+    if (old < pairs_.size() && pair_i_[old] == c.i && pair_j_[old] == c.j) {
       rebuilt.push_back(pairs_[old]);
+      rebuilt_flags.push_back(pair_flags_[old]);
     } else {
       NormalLaw law = pair_law(c.i, c.j);
       const double radius_factor = failure_ ? failure_->radius_factor(law.effective_radius_m()) : 0.0;
-      rebuilt.push_back(PairContact{c.i, c.j, law, radius_factor});
+      rebuilt.push_back(PairContact{law, radius_factor});
+      rebuilt_flags.push_back(0);
     }
+    rebuilt_i.push_back(c.i), rebuilt_j.push_back(c.j);
   }
   pairs_ = std::move(rebuilt);
+  pair_i_ = std::move(rebuilt_i), pair_j_ = std::move(rebuilt_j), pair_flags_ = std::move(rebuilt_flags);
   pair_force_on_i_.assign(pairs_.size(), Eigen::Vector3d::Zero());
 
   const std::size_t n = particles_.size();
   for (auto& forces : wall_normal_force_) forces.assign(n, 0.0);
   incidence_start_.assign(n + 1, 0);
-  for (const auto& pair : pairs_) ++incidence_start_[pair.i + 1], ++incidence_start_[pair.j + 1];
+  for (std::size_t k = 0; k < pairs_.size(); ++k) ++incidence_start_[pair_i_[k] + 1], ++incidence_start_[pair_j_[k] + 1];
   for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
   incidence_.assign(incidence_start_[n], 0);
   std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    incidence_[fill[pairs_[k].i]++] = static_cast<std::int64_t>(k) + 1;
-    incidence_[fill[pairs_[k].j]++] = -(static_cast<std::int64_t>(k) + 1);
+    incidence_[fill[pair_i_[k]]++] = static_cast<std::int32_t>(k) + 1;
+    incidence_[fill[pair_j_[k]]++] = -(static_cast<std::int32_t>(k) + 1);
   }
   x_at_build_ = particles_.x;
   y_at_build_ = particles_.y;
@@ -147,7 +156,7 @@ void DemSystem::rebuild_neighbours() {
   ++rebuilds_;
 }
 
-void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum) {
+DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum) {
   const Particles& p = particles_;
   const double r = p.radius[i];
   double overlap;
@@ -160,8 +169,8 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
     const double rho_sq = p.x[i] * p.x[i] + p.y[i] * p.y[i];
     const double clear = mould_.inner_radius_m - r;
     if (clear > 0.0 && rho_sq < clear * clear) {  // the usual case: nowhere near the mould
-      clear_wall_contact(walls_[wall][i]);
-      return;
+      clear_wall_contact(wall, i);
+      return {};
     }
     const double rho = std::sqrt(rho_sq);
     overlap = rho + r - mould_.inner_radius_m;
@@ -171,11 +180,12 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
     normal = Eigen::Vector3d(0, 0, -1);
     wall_velocity.z() = mould_.head_velocity_m_per_s;
   }
-  WallContact& contact = walls_[wall][i];
   if (overlap <= 0.0) {
-    clear_wall_contact(contact);
-    return;
+    clear_wall_contact(wall, i);
+    return {};
   }
+  WallContact& contact = walls_[wall][i];
+  wall_has_history_[wall][i] = 1;
   const NormalLaw& law = wall_laws_[i];
   const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m});
   contact.max_overlap_m = n.history.max_overlap_m;
@@ -189,6 +199,7 @@ void DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vect
   contact.breaks = p.may_fracture[i] && failure_ &&
                    reaches_critical_force(n.force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
   force_sum += n.force_N * normal + contact.tangential_N;
+  return {n.force_N, contact.breaks};
 }
 
 void DemSystem::compute_forces(double dt_s) {
@@ -197,59 +208,65 @@ void DemSystem::compute_forces(double dt_s) {
   const long pair_count = static_cast<long>(pairs_.size());
 
   int any_break = 0;
-#pragma omp parallel for schedule(static) reduction(| : any_break)
+#pragma omp parallel for schedule(dynamic, 1024) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
-    PairContact& c = pairs_[static_cast<std::size_t>(k)];
-    const double dx = p.x[c.i] - p.x[c.j], dy = p.y[c.i] - p.y[c.j], dz = p.z[c.i] - p.z[c.j];
+    const std::size_t pk = static_cast<std::size_t>(k);
+    const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
+    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
     const double distance_sq = dx * dx + dy * dy + dz * dz;
-    const double reach = p.radius[c.i] + p.radius[c.j];
-    c.breaks_i = c.breaks_j = false;
+    const double reach = p.radius[i] + p.radius[j];
     if (distance_sq >= reach * reach) {
       // Open: deleted with its history (MODEL.md §3); the record stays as a candidate.
-      if (c.max_overlap_m != 0.0 || c.tangential_stiffness != 0.0 || c.normal_force_N != 0.0) {
+      if (pair_flags_[pk] != 0) {
+        PairContact& c = pairs_[pk];
         c.max_overlap_m = 0.0;
         c.tangential_N.setZero();
         c.tangential_stiffness = 0.0;
         c.normal_force_N = 0.0;
-        pair_force_on_i_[static_cast<std::size_t>(k)].setZero();
+        pair_force_on_i_[pk].setZero();
+        pair_flags_[pk] = 0;
       }
       continue;
     }
+    PairContact& c = pairs_[pk];
     const double distance = std::sqrt(distance_sq);
     const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
     const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
     c.max_overlap_m = nr.history.max_overlap_m;
     c.normal_force_N = nr.force_N;
-    const Eigen::Vector3d relative_velocity(p.vx[c.i] - p.vx[c.j], p.vy[c.i] - p.vy[c.j], p.vz[c.i] - p.vz[c.j]);
+    const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
     const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
                                                                relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
     c.tangential_N = tr.history.force_N;
     c.tangential_stiffness = tr.history.stiffness_N_per_m;
-    pair_force_on_i_[static_cast<std::size_t>(k)] = nr.force_N * normal + c.tangential_N;
+    pair_force_on_i_[pk] = nr.force_N * normal + c.tangential_N;
+    std::uint8_t flags = pair_has_history;
     if (failure_) {
       // F_C of each particle at this contact's R0 (eq. 15).
-      c.breaks_i = p.may_fracture[c.i] && reaches_critical_force(nr.force_N, p.strength_factor[c.i], c.radius_factor, law_scale_);
-      c.breaks_j = p.may_fracture[c.j] && reaches_critical_force(nr.force_N, p.strength_factor[c.j], c.radius_factor, law_scale_);
-      any_break |= c.breaks_i | c.breaks_j;
+      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(nr.force_N, p.strength_factor[i], c.radius_factor, law_scale_);
+      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(nr.force_N, p.strength_factor[j], c.radius_factor, law_scale_);
+      flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
+      any_break |= breaks_i | breaks_j;
     }
+    pair_flags_[pk] = flags;
   }
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for schedule(static) reduction(| : any_break)
+#pragma omp parallel for schedule(dynamic, 512) reduction(| : any_break)
   for (long li = 0; li < static_cast<long>(n); ++li) {
     const std::uint32_t i = static_cast<std::uint32_t>(li);
     Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
     for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
-      const std::int64_t e = incidence_[k];
+      const std::int32_t e = incidence_[k];
       if (e > 0)
         force += pair_force_on_i_[static_cast<std::size_t>(e - 1)];
       else
         force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
     }
     for (int wall = 0; wall < wall_count; ++wall) {
-      wall_contact(i, wall, dt_s, force);
-      any_break |= walls_[wall][i].breaks;
-      wall_normal_force_[wall][i] = walls_[wall][i].normal_force_N;
+      const WallTouch touch = wall_contact(i, wall, dt_s, force);
+      any_break |= touch.breaks;
+      wall_normal_force_[wall][i] = touch.normal_force_N;
     }
     p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
   }
@@ -268,9 +285,8 @@ void DemSystem::compute_forces(double dt_s) {
 
 void DemSystem::refresh_laws_of(std::uint32_t particle) {
   for (std::uint32_t k = incidence_start_[particle]; k < incidence_start_[particle + 1]; ++k) {
-    const std::int64_t e = incidence_[k];
-    PairContact& c = pairs_[static_cast<std::size_t>(std::llabs(e) - 1)];
-    c.law = pair_law(c.i, c.j);
+    const std::size_t pk = static_cast<std::size_t>(std::abs(incidence_[k]) - 1);
+    pairs_[pk].law = pair_law(pair_i_[pk], pair_j_[pk]);
   }
   wall_laws_[particle] = wall_law(particle);
 }
@@ -299,9 +315,12 @@ void DemSystem::apply_fractures() {
     changed.push_back(i);
   };
   // Fixed order: pairs by (i, j), then walls by particle.
-  for (const PairContact& c : pairs_) {
-    if (c.breaks_i) fracture(c.i, ContactKind::particle, c.j, c.normal_force_N, critical_force_N(p.strength_factor[c.i], c.radius_factor));
-    if (c.breaks_j) fracture(c.j, ContactKind::particle, c.i, c.normal_force_N, critical_force_N(p.strength_factor[c.j], c.radius_factor));
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    if (!(pair_flags_[k] & (pair_breaks_i | pair_breaks_j))) continue;
+    const PairContact& c = pairs_[k];
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    if (pair_flags_[k] & pair_breaks_i) fracture(i, ContactKind::particle, j, c.normal_force_N, critical_force_N(p.strength_factor[i], c.radius_factor));
+    if (pair_flags_[k] & pair_breaks_j) fracture(j, ContactKind::particle, i, c.normal_force_N, critical_force_N(p.strength_factor[j], c.radius_factor));
   }
   const ContactKind kinds[wall_count] = {ContactKind::plate, ContactKind::cylinder, ContactKind::head};
   for (int wall = 0; wall < wall_count; ++wall)
@@ -324,7 +343,7 @@ void DemSystem::step(double dt_s) {
   double max_drift_sq = 0.0;
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
-#pragma omp parallel for schedule(static) reduction(max : max_drift_sq)
+#pragma omp parallel for schedule(dynamic, 2048) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const double inverse_mass = 1.0 / p.mass[i];
@@ -371,9 +390,11 @@ double DemSystem::gravitational_energy_J() const {
 double DemSystem::elastic_energy_J() const {
   const Particles& p = particles_;
   double e = 0.0;
-  for (const auto& c : pairs_) {
-    const double dx = p.x[c.i] - p.x[c.j], dy = p.y[c.i] - p.y[c.j], dz = p.z[c.i] - p.z[c.j];
-    const double overlap = p.radius[c.i] + p.radius[c.j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairContact& c = pairs_[k];
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+    const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
     e += c.law.elastic_energy_J(overlap, NormalHistory{c.max_overlap_m});
     e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
   }
@@ -392,8 +413,8 @@ double DemSystem::elastic_energy_J() const {
 
 std::vector<DemSystem::PairForce> DemSystem::pair_forces() const {
   std::vector<PairForce> out;
-  for (const auto& c : pairs_)
-    if (c.normal_force_N > 0.0) out.push_back({c.i, c.j, c.normal_force_N});
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pairs_[k].normal_force_N > 0.0) out.push_back({pair_i_[k], pair_j_[k], pairs_[k].normal_force_N});
   return out;
 }
 

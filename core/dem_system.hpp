@@ -114,15 +114,15 @@ class DemSystem {
   std::vector<PairForce> pair_forces() const;
 
  private:
+  // The law and history of one candidate pair, read and written only while the pair touches or
+  // has a history to clear: the step's scan over every candidate reads the compact arrays below.
   struct PairContact {
-    std::uint32_t i, j;
     NormalLaw law;
     double radius_factor;          // the failure law's factor of F_C at this R0 (Weibull: R0^(2-3/m))
     double max_overlap_m = 0.0;
     Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
     double tangential_stiffness = 0.0;
     double normal_force_N = 0.0;
-    bool breaks_i = false, breaks_j = false;
   };
   struct WallContact {
     double max_overlap_m = 0.0;
@@ -131,6 +131,14 @@ class DemSystem {
     double normal_force_N = 0.0;
     bool breaks = false;
   };
+  // What a wall contact gives the particle loop, so it need not read the record back.
+  struct WallTouch {
+    double normal_force_N = 0.0;
+    bool breaks = false;
+  };
+  // pair_flags_: the record holds a history (to be cleared when the pair opens), and which of the
+  // two particles reached its critical force this step.
+  static constexpr std::uint8_t pair_has_history = 1, pair_breaks_i = 2, pair_breaks_j = 4;
   static constexpr int wall_count = 3;  // plate, cylinder, head
 
   NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
@@ -139,8 +147,8 @@ class DemSystem {
   void compute_forces(double dt_s);
   void apply_fractures();
   void refresh_laws_of(std::uint32_t particle);
-  void wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum);
-  static void clear_wall_contact(WallContact& contact);
+  WallTouch wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum);
+  void clear_wall_contact(int wall, std::uint32_t i);
 
   Particles particles_;
   MaterialParameters material_;
@@ -155,16 +163,24 @@ class DemSystem {
   std::vector<double> later_quantiles_;      // the strength quantiles of second and later fractures
   std::vector<std::uint8_t> broke_this_step_;
 
+  // Candidate pairs as structure-of-arrays (STYLE.md), sorted by (i, j). A settled specimen has
+  // about 15 candidates for each pair in touch: the scan over all of them reads 9 bytes of an open
+  // one, where a whole record (136 bytes) would stream megabytes a step through the cache.
+  std::vector<std::uint32_t> pair_i_, pair_j_;
+  std::vector<std::uint8_t> pair_flags_;
   std::vector<PairContact> pairs_;
   // Kept apart from the records: the consolidation gathers these for every particle, every step,
   // and a compact array keeps that gather in cache.
   std::vector<Eigen::Vector3d> pair_force_on_i_;
   std::array<std::vector<double>, wall_count> wall_normal_force_;  // per particle, for the sums
   std::vector<std::uint32_t> incidence_start_;   // CSR: pairs touching each particle
-  std::vector<std::int64_t> incidence_;          // pair index + 1, negated when the particle is j
+  std::vector<std::int32_t> incidence_;          // pair index + 1, negated when the particle is j
   std::vector<NormalLaw> wall_laws_;
   std::vector<double> wall_radius_factor_;
   std::array<std::vector<WallContact>, wall_count> walls_;
+  // Per wall and particle: the record holds something to clear. Most particles touch no wall, and
+  // this byte spares reading their record every step.
+  std::array<std::vector<std::uint8_t>, wall_count> wall_has_history_;
   std::vector<double> x_at_build_, y_at_build_, z_at_build_;
 
   WallForces wall_forces_;
