@@ -4,9 +4,10 @@
 // theirs in ../shared/peers/RESULTS.md. Not a test.
 //
 // usage: bench_compression [PACKING.csv] [STEPS] [THREADS,...] [ROUNDS]   (also: any packing file of
-//        ours; defaults 2000 steps, threads 1,2, 5 rounds; speed-ups are against the first count)
-
-#include <omp.h>
+//        ours; defaults 2000 steps, threads 1,2,2a, 5 rounds; speed-ups are against the first count).
+//        A count N is a fixed team of N threads; Na lets the engine fall back to one thread while
+//        that measures faster, as every run does (core/thread_tuner.hpp). For the busy-machine
+//        figure run it beside a process that keeps one core busy: `yes > /dev/null & bench_compression; kill %1`.
 
 #include <algorithm>
 #include <chrono>
@@ -36,17 +37,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_compression: rounds %s: a whole number >= 1 expected\n", argv[4]);
     return 2;
   }
-  std::vector<int> thread_counts;
-  for (std::string list = argc > 3 ? argv[3] : "1,2"; !list.empty();) {
+  struct ThreadChoice {
+    int threads;
+    bool adaptive;
+    std::string label;
+  };
+  std::vector<ThreadChoice> thread_counts;
+  for (std::string list = argc > 3 ? argv[3] : "1,2,2a"; !list.empty();) {
     const std::size_t comma = list.find(',');
-    thread_counts.push_back(std::atoi(list.substr(0, comma).c_str()));
+    const std::string token = list.substr(0, comma);
     list = comma == std::string::npos ? "" : list.substr(comma + 1);
-  }
-  for (int t : thread_counts)
-    if (t < 1) {
-      std::fprintf(stderr, "bench_compression: thread counts '%s': whole numbers >= 1 expected\n", argv[3]);
+    const bool adaptive = !token.empty() && token.back() == 'a';
+    const int threads = std::atoi(token.c_str());
+    if (threads < 1 || token.find_first_not_of("0123456789a") != std::string::npos || token.find('a') < token.size() - 1) {
+      std::fprintf(stderr, "bench_compression: thread count '%s' in '%s': N or Na (N >= 1) expected\n", token.c_str(), argv[3]);
       return 2;
     }
+    thread_counts.push_back({threads, adaptive, std::to_string(threads) + (adaptive ? " adaptive" : "")});
+  }
   const ugm::Packing packing = ugm::read_packing_csv(file);
   std::printf("machine: %s, %u hardware threads; build %s\n", ugm::bench::cpu_model().c_str(), std::thread::hardware_concurrency(),
               ugm::build_version());
@@ -61,13 +69,13 @@ int main(int argc, char** argv) {
   // each count are interleaved with the others', so the machine's drift (this VM's speed wanders by
   // 30 % within a minute) falls on all alike. Best and median of the rounds are printed.
   struct Case {
-    int threads;
+    ThreadChoice threads;
     std::unique_ptr<ugm::DemSystem> system;
     double dt_s;
     std::vector<double> seconds;
   };
   std::vector<Case> cases;
-  for (int threads : thread_counts) {
+  for (const ThreadChoice& threads : thread_counts) {
     ugm::Particles particles;
     for (std::size_t i = 0; i < packing.radius_m.size(); ++i) {
       const double r = packing.radius_m[i];
@@ -81,15 +89,16 @@ int main(int argc, char** argv) {
     std::vector<double> quantiles(packing.radius_m.size());
     for (double& u : quantiles) u = random.uniform_open();
     system->enable_failure(failure, weakening, quantiles);
+    system->set_threads(threads.threads, threads.adaptive);
     const auto dt = ugm::stable_time_step(system->particles(), material);
     if (cases.empty()) std::printf("time step %.3g s (safety %.2f); %d rounds of %ld steps per thread count, interleaved\n", dt.time_step_s, dt.safety_factor, repeats, steps);
-    omp_set_num_threads(threads);
     for (int k = 0; k < 200; ++k) system->step(dt.time_step_s);  // warm up
     cases.push_back({threads, std::move(system), dt.time_step_s, {}});
   }
   for (int round = 0; round < repeats; ++round)
     for (Case& c : cases) {
-      omp_set_num_threads(c.threads);
+      // The last case's idle workers spin on for a while: let them sleep, so no case starts disturbed.
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
       const auto start = std::chrono::steady_clock::now();
       for (long k = 0; k < steps; ++k) c.system->step(c.dt_s);
       c.seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -100,10 +109,13 @@ int main(int argc, char** argv) {
     std::sort(c.seconds.begin(), c.seconds.end());
     const double best = n * steps / c.seconds.front(), median = n * steps / c.seconds[c.seconds.size() / 2];
     if (first_best == 0.0) first_best = best, first_median = median;
-    std::printf("threads %d: particle-steps/s best %.3g, median %.3g (%.1f us/step best); %zu contacts, %llu rebuilds, head force %.1f N",
-                c.threads, best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(),
+    std::printf("threads %s: particle-steps/s best %.3g, median %.3g (%.1f us/step best); %zu contacts, %llu rebuilds, head force %.1f N",
+                c.threads.label.c_str(), best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(),
                 static_cast<unsigned long long>(c.system->neighbour_rebuilds()), c.system->wall_forces().head_N);
-    if (&c != &cases.front()) std::printf("; against %d thread(s): x%.2f best, x%.2f median", cases.front().threads, best / first_best, median / first_median);
+    if (c.threads.adaptive)
+      std::printf("; one thread chosen in %d of %d probes", c.system->thread_tuner().chose_one(), c.system->thread_tuner().decisions());
+    if (&c != &cases.front())
+      std::printf("; against %s: x%.2f best, x%.2f median", cases.front().threads.label.c_str(), best / first_best, median / first_median);
     std::printf("\n");
   }
   std::printf("peers on this packing (../shared/peers/RESULTS.md, D compress, best): LIGGGHTS 1.07e7 (1 rank), 1.74e7 (2 ranks);"

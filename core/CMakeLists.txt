@@ -19,6 +19,7 @@ add_library(ugm_core
   mould.cpp
   cell_grid.cpp
   dem_system.cpp
+  thread_tuner.cpp
   time_step.cpp
   porosity.cpp
   packing_descriptors.cpp

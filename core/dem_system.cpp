@@ -1,6 +1,9 @@
 #include "core/dem_system.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -34,6 +37,7 @@ void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
 DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
     : particles_(std::move(particles)),
       material_(material),
+      thread_tuner_(omp_get_max_threads()),
       mould_(mould),
       skin_m_(skin_m),
       tangential_(material.poisson_ratio, material.friction),
@@ -208,7 +212,7 @@ void DemSystem::compute_forces(double dt_s) {
   const long pair_count = static_cast<long>(pairs_.size());
 
   int any_break = 0;
-#pragma omp parallel for schedule(dynamic, 1024) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 1024) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
     const std::size_t pk = static_cast<std::size_t>(k);
     const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
@@ -252,7 +256,7 @@ void DemSystem::compute_forces(double dt_s) {
   }
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for schedule(dynamic, 512) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 512) reduction(| : any_break)
   for (long li = 0; li < static_cast<long>(n); ++li) {
     const std::uint32_t i = static_cast<std::uint32_t>(li);
     Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
@@ -334,7 +338,15 @@ void DemSystem::apply_fractures() {
   }
 }
 
+void DemSystem::set_threads(int threads, bool adaptive) {
+  if (threads < 1) throw std::invalid_argument("DemSystem: " + std::to_string(threads) + " threads; at least 1 expected");
+  thread_tuner_ = ThreadTuner(threads);
+  adaptive_threads_ = adaptive;
+}
+
 void DemSystem::step(double dt_s) {
+  const auto started = std::chrono::steady_clock::now();
+  step_threads_ = adaptive_threads_ ? thread_tuner_.threads_for_next_step() : thread_tuner_.team();
   compute_forces(dt_s);
   apply_fractures();
   Particles& p = particles_;
@@ -343,7 +355,7 @@ void DemSystem::step(double dt_s) {
   double max_drift_sq = 0.0;
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
-#pragma omp parallel for schedule(dynamic, 2048) reduction(max : max_drift_sq)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 2048) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const double inverse_mass = 1.0 / p.mass[i];
@@ -362,7 +374,9 @@ void DemSystem::step(double dt_s) {
   time_s_ += dt_s;
   ++steps_;
   // Two particles each moving half the skin can just have closed the gap the skin left.
-  if (max_drift_sq > 0.25 * skin_m_ * skin_m_) rebuild_neighbours();
+  const bool rebuild = max_drift_sq > 0.25 * skin_m_ * skin_m_;
+  if (rebuild) rebuild_neighbours();
+  if (adaptive_threads_) thread_tuner_.step_took(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rebuild);
 }
 
 std::size_t DemSystem::contact_count() const {

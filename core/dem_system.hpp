@@ -22,6 +22,7 @@
 #include "core/normal_law.hpp"
 #include "core/particles.hpp"
 #include "core/tangential_law.hpp"
+#include "core/thread_tuner.hpp"
 #include "core/weakening.hpp"
 #include "core/failure_law.hpp"
 
@@ -89,6 +90,11 @@ class DemSystem {
 
   void step(double dt_s);
 
+  // The OpenMP threads of a step: a team of `threads` (the default: OpenMP's, at construction), and
+  // with `adaptive` one thread alone for as long as it measures faster (a busy machine, thread_tuner.hpp).
+  void set_threads(int threads, bool adaptive = true);
+  const ThreadTuner& thread_tuner() const { return thread_tuner_; }
+
   const Particles& particles() const { return particles_; }
   Mould& mould() { return mould_; }
   const Mould& mould() const { return mould_; }
@@ -152,6 +158,9 @@ class DemSystem {
 
   Particles particles_;
   MaterialParameters material_;
+  ThreadTuner thread_tuner_;
+  bool adaptive_threads_ = true;
+  int step_threads_ = 1;  // the threads of the step in progress
   double settling_drag_per_s_ = 0.0;
   Mould mould_;
   double skin_m_;
