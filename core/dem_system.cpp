@@ -212,7 +212,7 @@ void DemSystem::compute_forces(double dt_s) {
   const long pair_count = static_cast<long>(pairs_.size());
 
   int any_break = 0;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 1024) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(pair_count)) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
     const std::size_t pk = static_cast<std::size_t>(k);
     const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
@@ -256,7 +256,7 @@ void DemSystem::compute_forces(double dt_s) {
   }
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 512) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(static_cast<long>(n))) reduction(| : any_break)
   for (long li = 0; li < static_cast<long>(n); ++li) {
     const std::uint32_t i = static_cast<std::uint32_t>(li);
     Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
@@ -355,7 +355,7 @@ void DemSystem::step(double dt_s) {
   double max_drift_sq = 0.0;
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, 2048) reduction(max : max_drift_sq)
+#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(n)) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const double inverse_mass = 1.0 / p.mass[i];

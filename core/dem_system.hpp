@@ -147,6 +147,10 @@ class DemSystem {
   static constexpr std::uint8_t pair_has_history = 1, pair_breaks_i = 2, pair_breaks_j = 4;
   static constexpr int wall_count = 3;  // plate, cylinder, head
 
+  // Iterations a thread takes at a time in a loop of `count`: 8 chunks a thread, so a thread slowed
+  // by its core (the machine is shared) or by a region dense in contacts takes fewer, and at least
+  // 64, so a small specimen (500 spheres) is not handed out iteration by iteration.
+  long chunk_of(long count) const { return std::max(64L, count / (8L * step_threads_)); }
   NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
   NormalLaw wall_law(std::uint32_t i) const;
   void rebuild_neighbours();
