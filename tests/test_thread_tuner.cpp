@@ -1,6 +1,6 @@
 // The thread tuner's decisions on made-up step times: it keeps the team where the team is faster,
 // falls back to one thread beside a busy process, follows a change of load, and is not misled by
-// the settling steps of a probe or a neighbour-list rebuild. No clock.
+// the settling time of a probe or a neighbour-list rebuild. No clock.
 
 #include <catch2/catch.hpp>
 
@@ -10,11 +10,15 @@
 
 namespace {
 
-// Steps the tuner through `steps` steps, each taking `time(threads)`; returns the threads of the
-// next step. A period is 1000 steps and starts with a probe of one thread (35 steps).
-int run(ugm::ThreadTuner& tuner, int steps, const std::function<double(int)>& time) {
-  for (int k = 0; k < steps; ++k) tuner.step_took(time(tuner.threads_for_next_step()));
-  return tuner.threads_for_next_step();
+// Steps the tuner through `steps` steps, each taking `time(threads)`; returns the share of them
+// that used more than one thread.
+double team_share(ugm::ThreadTuner& tuner, int steps, const std::function<double(int)>& time) {
+  int team_steps = 0;
+  for (int k = 0; k < steps; ++k) {
+    team_steps += tuner.threads_for_next_step() > 1;
+    tuner.step_took(time(tuner.threads_for_next_step()));
+  }
+  return double(team_steps) / steps;
 }
 
 const auto idle = [](int threads) { return threads == 1 ? 1.0e-3 : 0.6e-3; };  // the team 1.7x faster
@@ -24,54 +28,66 @@ const auto busy = [](int threads) { return threads == 1 ? 1.0e-3 : 1.8e-3; };  /
 
 TEST_CASE("one thread given: nothing to choose", "[threads]") {
   ugm::ThreadTuner tuner(1);
-  CHECK(run(tuner, 5000, busy) == 1);
+  CHECK(team_share(tuner, 5000, busy) == 0.0);
+  CHECK(tuner.threads_for_next_step() == 1);
   CHECK(tuner.decisions() == 0);
 }
 
 TEST_CASE("the team is kept where it is faster, and given up beside a busy process", "[threads]") {
-  ugm::ThreadTuner on_idle(2, 32, 1000, 3);
-  CHECK(run(on_idle, 5500, idle) == 2);  // mid-period: the choice, not a probe
-  CHECK(on_idle.decisions() == 6);
+  ugm::ThreadTuner on_idle(2);
+  const double idle_share = team_share(on_idle, 20000, idle);
+  CHECK(on_idle.decisions() >= 3);
   CHECK(on_idle.chose_one() == 0);
+  // The one-thread probes, 50 ms in each 2 s of team steps (0.6 ms each): about 1 step in 40.
+  CHECK(idle_share > 0.95);
+  CHECK(idle_share < 1.0);
 
-  ugm::ThreadTuner on_busy(2, 32, 1000, 3);
-  CHECK(run(on_busy, 5000, busy) == 1);
+  ugm::ThreadTuner on_busy(2);
+  const double busy_share = team_share(on_busy, 20000, busy);
+  CHECK(on_busy.decisions() >= 3);
   CHECK(on_busy.chose_one() == on_busy.decisions());
-  // Between probes it runs the choice: of 1000 steps, the 35 of the team's probe use the team.
-  int team_steps = 0;
-  for (int k = 0; k < 1000; ++k) {
-    team_steps += on_busy.threads_for_next_step() == 2;
-    on_busy.step_took(busy(on_busy.threads_for_next_step()));
-  }
-  CHECK(team_steps == 35);
+  CHECK(busy_share > 0.0);  // it goes on probing the team
+  CHECK(busy_share < 0.05);
 }
 
 TEST_CASE("a change of load is followed within a few periods, both ways", "[threads]") {
-  ugm::ThreadTuner tuner(4, 32, 1000, 3);
-  REQUIRE(run(tuner, 4500, idle) == 4);  // each count ends mid-period
-  CHECK(run(tuner, 4000, busy) == 1);
-  CHECK(run(tuner, 4000, idle) == 4);
+  ugm::ThreadTuner tuner(4);
+  REQUIRE(team_share(tuner, 10000, idle) > 0.95);
+  team_share(tuner, 10000, busy);  // the load comes: a few periods to follow it
+  CHECK(team_share(tuner, 10000, busy) < 0.05);
+  team_share(tuner, 10000, idle);  // and goes
+  CHECK(team_share(tuner, 10000, idle) > 0.95);
 }
 
-TEST_CASE("a probe's settling steps and rebuild steps do not decide it", "[threads]") {
-  ugm::ThreadTuner tuner(2, 8, 100, 2);
-  int step_in_team_probe = 0;
-  for (int k = 0; k < 100; ++k) {
+TEST_CASE("a probe's settling time and rebuild steps do not decide it", "[threads]") {
+  ugm::ThreadTunerTiming timing;
+  timing.probe_s = 0.01, timing.settle_s = 0.005, timing.period_s = 0.5, timing.min_probe_steps = 4;
+  ugm::ThreadTuner tuner(2, timing);
+  double team_probe_s = 0.0;
+  int team_probe_steps = 0;
+  while (tuner.decisions() == 0) {
     const int threads = tuner.threads_for_next_step();
-    const bool in_team_probe = threads == 2 && tuner.decisions() == 0;
-    step_in_team_probe += in_team_probe;
-    // The team's first two steps (a waking worker) and one rebuild step take 100x: left out.
-    const bool settling = in_team_probe && step_in_team_probe <= 2;
-    const bool rebuild = in_team_probe && step_in_team_probe == 5;
-    tuner.step_took(settling || rebuild ? 100 * idle(threads) : idle(threads), rebuild);
-    if (tuner.decisions() == 1) break;
+    double t = idle(threads);
+    bool rebuild = false;
+    if (threads == 2) {
+      ++team_probe_steps;
+      // The team's first 5 ms (a waking worker: 50x slower) and its 20th step (a rebuild) would
+      // make it look slower than one thread; neither is counted.
+      if (team_probe_s < timing.settle_s) t *= 50;
+      if (team_probe_steps == 20) t *= 50, rebuild = true;
+      team_probe_s += t;
+    }
+    tuner.step_took(t, rebuild);
+    REQUIRE(team_probe_steps < 1000);
   }
-  REQUIRE(tuner.decisions() == 1);
+  CHECK(tuner.chose_one() == 0);
   CHECK(tuner.threads_for_next_step() == 2);
 }
 
-TEST_CASE("a tuner whose period cannot hold its probes is refused", "[threads]") {
-  CHECK_THROWS_AS(ugm::ThreadTuner(2, 32, 60, 3), std::invalid_argument);
-  CHECK_THROWS_AS(ugm::ThreadTuner(2, 0, 1000, 3), std::invalid_argument);
-  CHECK_NOTHROW(ugm::ThreadTuner(2, 32, 70, 3));
+TEST_CASE("a tuner with a probe of no time is refused", "[threads]") {
+  ugm::ThreadTunerTiming timing;
+  timing.probe_s = 0.0;
+  CHECK_THROWS_AS(ugm::ThreadTuner(2, timing), std::invalid_argument);
+  timing.probe_s = 0.03, timing.min_probe_steps = 0;
+  CHECK_THROWS_AS(ugm::ThreadTuner(2, timing), std::invalid_argument);
 }
