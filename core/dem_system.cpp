@@ -345,8 +345,10 @@ void DemSystem::set_threads(int threads, bool adaptive) {
 }
 
 void DemSystem::step(double dt_s) {
-  const auto started = std::chrono::steady_clock::now();
-  step_threads_ = adaptive_threads_ ? thread_tuner_.threads_for_next_step() : thread_tuner_.team();
+  // Only a tuner with a choice reads the clock: a run of one thread (each seed of a study) has none.
+  const bool tuning = adaptive_threads_ && thread_tuner_.team() > 1;
+  const auto started = tuning ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  step_threads_ = tuning ? thread_tuner_.threads_for_next_step() : thread_tuner_.team();
   compute_forces(dt_s);
   apply_fractures();
   Particles& p = particles_;
@@ -376,7 +378,7 @@ void DemSystem::step(double dt_s) {
   // Two particles each moving half the skin can just have closed the gap the skin left.
   const bool rebuild = max_drift_sq > 0.25 * skin_m_ * skin_m_;
   if (rebuild) rebuild_neighbours();
-  if (adaptive_threads_) thread_tuner_.step_took(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rebuild);
+  if (tuning) thread_tuner_.step_took(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), rebuild);
 }
 
 std::size_t DemSystem::contact_count() const {
