@@ -10,12 +10,16 @@
 # usage: scripts/diagnosis_study.sh OUT_DIR [NULLS] [K]   (default 5 null datasets, K = 4 seeds)
 #        writes OUT_DIR/diagnosis-study.md; each dataset's folder stays under OUT_DIR/work.
 #        Cost: about 300-450 mini runs per dataset, 4-8 minutes each on 2 cores.
-# environment: UGMCALIB (the binary, default build/apps/ugmcalib).
+# environment: UGMCALIB (the binary, default build/apps/ugmcalib); FIT_ON (the calibration experiment,
+#        mini_graded by default; mini_crush swaps the roles, as tests/test_diagnosis.cpp); PLANTED (the
+#        planted rows to run, by name without "planted_", default all; "none" for the nulls alone).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
 [ $# -ge 1 ] || { echo "usage: $0 OUT_DIR [NULLS] [K]" >&2; exit 2; }
 out=$1 nulls=${2:-5} k=${3:-4}
+fit_on=${FIT_ON:-mini_graded} planted=${PLANTED:-all}
+case $fit_on in mini_graded) held_out=mini_crush ;; mini_crush) held_out=mini_graded ;; *) echo "$0: FIT_ON: mini_graded or mini_crush, not '$fit_on'" >&2; exit 2 ;; esac
 [[ $nulls =~ ^[0-9]+$ && $k =~ ^[0-9]+$ && $k -ge 2 ]] || { echo "$0: NULLS and K: whole numbers, K >= 2" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
 mkdir -p "$out/work"
@@ -35,9 +39,9 @@ one() {  # name, seed offset, then the synth model options of what is planted
       --packing-seeds $p1 $((p1 + 1)) $((p1 + 2)) $((p1 + 3)) --strength-seeds $s1 $((s1 + 1)) $((s1 + 2)) $((s1 + 3)) \
       --noise-seed $((offset + 1)) --sigma-w-MPa 200 --cache "$cache" --quiet "$@" > /dev/null
   done
-  "$ugm" fit --experiment "$w/mini_graded" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --seeds $k --max-evals 12 \
+  "$ugm" fit --experiment "$w/$fit_on" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --algorithm bobyqa --seeds $k --max-evals 12 \
     --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/fit.txt"
-  "$ugm" diagnose --params "$w/fit_mini_graded.json" --experiment "$w/mini_graded" --experiment "$w/mini_crush" --refit-max-evals 10 \
+  "$ugm" diagnose --params "$w/fit_$fit_on.json" --experiment "$w/$fit_on" --experiment "$w/$held_out" --refit-max-evals 10 \
     --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/diagnose.txt"
   local verdict kind
   verdict=$(sed -n 's/^verdict (\([a-z ]*\)): //p' "$w/diagnose.txt")
@@ -49,20 +53,26 @@ one() {  # name, seed offset, then the synth model options of what is planted
 }
 
 for i in $(seq 1 "$nulls"); do one "null_$i" $((10 * i)); done
-one planted_seating_offset 0 --instrument miscalibrated --seating-offset-mm 0.3
-one planted_compliance_error 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.03
-one planted_max_fractures 0 --weakening repeated --max-fractures 5
-one planted_beta 0 --weakening size-dependent --beta -2
-one planted_alpha 0 --failure size-exponent --alpha 6
-one planted_next_sieve_share 0 --fragments split --next-sieve-share 0.4
-one planted_mu_wall 0 --mu-wall 0.3
+planted() {  # name, then what one() takes after it: run it when PLANTED names it
+  [[ $planted == all || " ${planted//,/ } " == *" $1 "* ]] || return 0
+  local name=$1
+  shift
+  one "planted_$name" "$@"
+}
+planted seating_offset 0 --instrument miscalibrated --seating-offset-mm 0.3
+planted compliance_error 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.03
+planted max_fractures 0 --weakening repeated --max-fractures 5
+planted beta 0 --weakening size-dependent --beta -2
+planted alpha 0 --failure size-exponent --alpha 6
+planted next_sieve_share 0 --fragments split --next-sieve-share 0.4
+planted mu_wall 0 --mu-wall 0.3
 
 {
   echo "# Diagnosis study: false alarms and power on the mini experiments"
   echo
   echo "Made by \`scripts/diagnosis_study.sh $out $nulls $k\` with $("$ugm" --version) on $(date -u +%Y-%m-%d). Each row: both mini"
-  echo "experiments synthesised (4 repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on mini_graded"
-  echo "(K = $k, 12 evaluations), \`diagnose\` over mini_graded and the held-out mini_crush (K = $k, refits of 10 evaluations)."
+  echo "experiments synthesised (4 repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on $fit_on (BOBYQA, as the tests)"
+  echo "(K = $k, 12 evaluations), \`diagnose\` over $fit_on and the held-out $held_out (K = $k, refits of 10 evaluations)."
   echo
   echo "| dataset | planted | verdict | text | runs simulated by diagnose | wall |"
   echo "|---|---|---|---|---|---|"

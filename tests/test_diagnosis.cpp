@@ -2,7 +2,7 @@
 // data recorded through a seating offset of 0.3 mm (the instrument candidate, planted in both
 // experiments), a base fit of E and sigma_w on the equal spheres, and the diagnosis over them and
 // the held-out graded mix names the offset, and nothing else, as the cause, with an interval that
-// holds 0.3 and a better held-out prediction; the same data without their provenance get the same
+// holds 0.3 and a better held-out prediction; likewise a planted fragment rule (next_sieve_share 0.4); the same data without their provenance get the same
 // verdict from the recorded runs alone. Data the base model made get "no misfit beyond the
 // scatter". Nothing tells the code what was planted.
 //
@@ -103,6 +103,39 @@ TEST_CASE("diagnose names a planted seating offset and nothing else, holds its v
   CHECK(again.verdict.causes == d.verdict.causes);
   CHECK(again.verdict.text == d.verdict.text);
   CHECK(again.runs_simulated == 0);
+}
+
+TEST_CASE("diagnose names a planted fragment rule (a share of fragments one sieve further down) and nothing else, and holds its value", "[diagnosis][simulation]") {
+  // Equal spheres show no fragment rule (their sieves are Bg); the graded mix's sieves do, so the
+  // screening over both names it, and the held-out graded mix judges the refit. Measured when
+  // written (the study's row, scripts/diagnosis_study.sh with FIT_ON=mini_crush): next_sieve_share
+  // 0.345 [0.238, 0.452], held-out chi2 from 132 to 19 (gain 95 % [86, 140]).
+  const fs::path dir = ugm::test::scratch("diagnosis_fragments");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.set("sigma_w_MPa", 200.0);
+  truth.parameters.fragments = "split";
+  truth.parameters.set("next_sieve_share", 0.4);
+  truth.run.cache_dir = shared_cache();
+  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
+  const ugm::Experiment graded = ugm::load_experiment((dir / "mini_graded").string());
+  const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
+  ugm::RunOptions run;
+  run.cache_dir = shared_cache();
+  const ugm::FitRecord fit = base_fit(dir, spheres, run);
+  ugm::DiagnosisSpec spec;
+  spec.run = run;
+  spec.refit_max_evals = 10;
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  INFO(d.verdict.text);
+  REQUIRE(d.verdict.kind == "cause");
+  REQUIRE(d.verdict.causes == std::vector<std::string>{"fragments split: next_sieve_share"});
+  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
+                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "next_sieve_share"; });
+  REQUIRE(cause != d.confirmations.end());
+  CHECK(cause->low <= 0.4);
+  CHECK(cause->high >= 0.4);
+  CHECK(cause->predicts_better());
+  CHECK(cause->fit.best.fragments == "split");
 }
 
 TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model made", "[diagnosis][simulation]") {
