@@ -57,6 +57,15 @@ double parse_number(const std::string& text, const std::string& context) {
   return v;
 }
 
+// The command line's search: BOBYQA unless --algorithm says otherwise, its points by
+// default_max_evals (-1 until the algorithm and the fitted names are known). Gauss-Newton is not the
+// default: its intervals held the truth less often on small data (results/coverage-study.md).
+FitSpec command_line_fit_spec() {
+  FitSpec spec;
+  spec.max_evals = -1;
+  return spec;
+}
+
 struct FitOptions {
   std::vector<std::string> experiments;
   std::string experiments_root = "experiments";
@@ -64,7 +73,7 @@ struct FitOptions {
   std::vector<std::string> set, start, bounds;
   std::string params;
   std::string failure, weakening, fragments;  // empty: the --params file's, else the base model's
-  FitSpec spec;
+  FitSpec spec = command_line_fit_spec();
   std::string procedure = "joint";
   double initial_part_kN = 5.0;
   std::vector<double> m_candidates{2.0, 3.0, 3.87, 5.0, 7.0};
@@ -164,6 +173,7 @@ void run(FitOptions o) {
     spec.start.value(name);  // unknown names fail here
     spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
   }
+  if (spec.max_evals < 0) spec.max_evals = default_max_evals(spec.algorithm, o.procedure == "paper" ? 3 : spec.fit.size());
   spec.validate();
   for (const Experiment& e : experiments)
     measured_targets(e, spec.objective, static_cast<std::size_t>(std::max(1, spec.seeds)));  // data fit to be fitted?
@@ -185,7 +195,9 @@ void run(FitOptions o) {
               << ", K = " << spec.seeds << " seeds per point, at most " << spec.max_evals << " evaluations; runs in " << db.string() << "\n";
     progress = [&spec](const FitProgress& f) {
       const double per_eval = f.elapsed_s / std::max(1, f.evaluation);
-      const int remaining = std::max(0, f.max_evaluations - f.evaluation) + 2 * static_cast<int>(spec.fit.size()) + 1;
+      // Gauss-Newton's budget holds its Jacobians; the others' central differences come after it.
+      const int jacobian = spec.algorithm == "gauss-newton" ? 0 : 2 * static_cast<int>(spec.fit.size()) + 1;
+      const int remaining = std::max(0, f.max_evaluations - f.evaluation) + jacobian;
       if (f.stage.find("stage 4") == 0) {  // the m scan: no objective, one point per candidate
         std::fprintf(stderr, "[%s, %d/%d done] %.0f s\n", f.stage.c_str(), f.evaluation, f.max_evaluations, f.elapsed_s);
         return;
@@ -290,10 +302,16 @@ void add_fit_command(CLI::App& app) {
   cmd->add_flag("--sieves", o->spec.objective.use_sieves,
                 "one residual per size class beside Bg: the change of its retained share (where fragments went, which Bg cannot see)");
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs averaged per parameter point (common random numbers)")->capture_default_str();
-  cmd->add_option("--algorithm", o->spec.algorithm, "local search: bobyqa, sbplx, cobyla, neldermead")->capture_default_str();
+  cmd->add_option("--algorithm", o->spec.algorithm,
+                  "search: NLopt's bobyqa, sbplx, cobyla, neldermead on the sum of squares, or gauss-newton (least squares on the "
+                  "residuals, GSL's trust-region dogleg; fewer runs, see README)")
+      ->capture_default_str();
   cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");
   cmd->add_option("--global-algorithm", o->spec.global_algorithm, "direct-l or crs2")->capture_default_str();
-  cmd->add_option("--max-evals", o->spec.max_evals, "most objective evaluations (each K simulations)")->capture_default_str();
+  cmd->add_option("--max-evals", o->spec.max_evals,
+                  "most parameter points (each K simulations): 40 by default besides the Jacobian at the optimum; gauss-newton counts its "
+                  "Jacobian points and takes at most 5 (n + 1) for n fitted parameters by default (the start, its Jacobian, four "
+                  "iterations; it stops once a step moves each parameter by less than one standard error)");
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);

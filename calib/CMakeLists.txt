@@ -14,6 +14,7 @@ add_library(ugm_calib
   joint_objective.cpp
   seed_runs.cpp
   box_search.cpp
+  least_squares_search.cpp
   fit_uncertainty.cpp
   fit_file.cpp
   score_test.cpp

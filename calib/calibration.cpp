@@ -15,6 +15,7 @@
 #include "calib/instrument_reading.hpp"
 #include "calib/joint_objective.hpp"
 #include "calib/box_search.hpp"
+#include "calib/least_squares_search.hpp"
 #include "calib/fit_uncertainty.hpp"
 #include "calib/measured_band.hpp"
 #include "calib/run_database.hpp"
@@ -77,7 +78,22 @@ void FitSpec::validate() const {
   start.validate();
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
   if (max_evals < 0) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected 0 (uncertainty at the start point only) or more");
-  search_options_of(*this).validate();
+  if (algorithm == "gauss-newton") {
+    if (global) throw std::invalid_argument("--global: the global stage goes before a derivative-free local search (bobyqa, sbplx, cobyla, neldermead), not gauss-newton");
+    if (max_evals > 0 && max_evals < static_cast<int>(fit.size()) + 1)
+      throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": gauss-newton needs at least " + std::to_string(fit.size() + 1) +
+                                  " points (the start and its Jacobian), or 0 for no search");
+    return;
+  }
+  try {
+    search_options_of(*this).validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " or gauss-newton");
+  }
+}
+
+int default_max_evals(const std::string& algorithm, std::size_t fitted) {
+  return algorithm == "gauss-newton" ? 5 * (static_cast<int>(fitted) + 1) : 40;
 }
 
 void check_fit_experiments(const std::vector<Experiment>& experiments) {
@@ -156,12 +172,20 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   for (std::size_t i = 0; i < n; ++i)
     x[i] = (spec.start.value(spec.fit[i]) - bounds[i].lower) / (bounds[i].upper - bounds[i].lower);
   best_x = x;  // the start point stands until a search finds better (or when max_evals is 0)
+  const bool gauss_newton = spec.algorithm == "gauss-newton" && spec.max_evals > 0;
+  std::vector<double> last_unit_step;  // Gauss-Newton's last step when its budget stopped it
+  auto unit_step = [&](std::size_t i, const std::vector<double>& at) {
+    const double width = bounds[i].upper - bounds[i].lower;
+    return jacobian_step(bounds[i].lower + std::clamp(at[i], 0.0, 1.0) * width, bounds[i], spec.jacobian_step_relative) / width;
+  };
   try {
-    auto objective_at = [&](const std::vector<double>& at, const std::string& stage_now) {
+    // One point of the search: its residuals, the best so far and the progress line.
+    auto evaluate_point = [&](const std::vector<double>& at, const std::string& stage_now) -> const std::vector<double>& {
       const ModelParameters p = to_parameters(at);
       ++result.evaluations;
       stage = stage_now;
-      const double value = evaluate(p, "evaluation").residuals.sum_of_squares();
+      const Residuals& r = evaluate(p, "evaluation").residuals;
+      const double value = r.sum_of_squares();
       if (value < best_objective) best_objective = value, best_x = at;
       if (progress) {
         FitProgress f;
@@ -174,15 +198,32 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
         f.stage = stage;
         progress(f);
       }
-      return value;
+      return r.values;
     };
-    stopped_early = minimise_in_unit_box(objective_at, x, best_objective, search_options_of(spec)).stopped_early;
+    auto objective_at = [&](const std::vector<double>& at, const std::string& stage_now) {
+      const std::vector<double>& r = evaluate_point(at, stage_now);
+      return std::inner_product(r.begin(), r.end(), r.begin(), 0.0);
+    };
+    if (spec.max_evals > 0 && gauss_newton) {
+      auto residuals_at = [&](const std::vector<double>& at) -> Eigen::VectorXd {
+        const std::vector<double>& r = evaluate_point(at, "gauss-newton");
+        return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+      };
+      const LeastSquaresResult ls = least_squares_in_unit_box(residuals_at, x, unit_step, {spec.max_evals, spec.xtol_rel});
+      best_x = ls.best_x;  // the last accepted point, whose Jacobian the search holds
+      best_objective = ls.best_value;
+      if (ls.stopped == "no progress") stopped_early = "gauss-newton made no progress (every trial step raised the objective)";
+      if (ls.stopped == "budget") last_unit_step = ls.last_step;
+    } else if (spec.max_evals > 0) {
+      stopped_early = minimise_in_unit_box(objective_at, x, best_objective, search_options_of(spec)).stopped_early;
+    }
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", error.what()}});
     throw;
   }
 
-  // The answer and its uncertainty: central differences of the residuals around the optimum.
+  // The answer and its uncertainty: central differences of the residuals around the optimum, or the
+  // Gauss-Newton search's forward differences there (recorded: nothing more is simulated).
   const ModelParameters best = to_parameters(best_x);
   const JointObjective::Point& at_best = evaluate(best, "optimum");
   const Eigen::Index m_res = static_cast<Eigen::Index>(at_best.residuals.values.size());
@@ -190,16 +231,26 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   std::vector<double> steps(n);
   stage = "jacobian";
   for (std::size_t i = 0; i < n; ++i) {
-    const double value = best.value(spec.fit[i]);
-    const double h = jacobian_step(value, bounds[i], spec.jacobian_step_relative);
-    ModelParameters plus = best, minus = best;
-    double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
-    plus.set(spec.fit[i], hi);
-    minus.set(spec.fit[i], lo);
-    const Residuals& rp = evaluate(plus, "jacobian").residuals;
-    const Residuals& rm = evaluate(minus, "jacobian").residuals;
-    for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / (hi - lo);
-    steps[i] = 0.5 * (hi - lo);
+    if (gauss_newton) {
+      // The search's own last Jacobian: forward differences at the point it ended on, recorded.
+      const std::vector<double> at = forward_difference_point(best_x, i, unit_step(i, best_x));
+      const ModelParameters moved = to_parameters(at);
+      const Residuals& r = evaluate(moved, "jacobian").residuals;
+      const double dp = moved.value(spec.fit[i]) - best.value(spec.fit[i]);
+      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (r.values[k] - at_best.residuals.values[k]) / dp;
+      steps[i] = std::abs(dp);
+    } else {
+      const double value = best.value(spec.fit[i]);
+      const double h = jacobian_step(value, bounds[i], spec.jacobian_step_relative);
+      ModelParameters plus = best, minus = best;
+      double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
+      plus.set(spec.fit[i], hi);
+      minus.set(spec.fit[i], lo);
+      const Residuals& rp = evaluate(plus, "jacobian").residuals;
+      const Residuals& rm = evaluate(minus, "jacobian").residuals;
+      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / (hi - lo);
+      steps[i] = 0.5 * (hi - lo);
+    }
     if (progress) {
       FitProgress f;
       f.evaluation = result.evaluations;
@@ -294,11 +345,23 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   out["parameters"] = parameters;
   out["fitted"] = spec.fit;
   out["correlation"] = {{"names", spec.fit}, {"matrix", uncertainty.correlation}};
-  out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by central differences with steps of " +
-                              number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
+  out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by " +
+                              std::string(gauss_newton ? "forward differences (the Gauss-Newton search's last Jacobian)" : "central differences") +
+                              " with steps of " + number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
                               number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds; stderr_unlimited_seeds: the same with the simulated means exact (each residual's scale sd sqrt(1/n) instead of sd sqrt(1/n + 1/K)), the floor that the measured repetitions set";
   out["warnings"] = uncertainty.warnings;
   if (!stopped_early.empty()) out["warnings"].push_back("the search stopped before its tolerance: " + stopped_early + "; the best point found stands");
+  // A search its budget stopped while it still moved by a good part of an interval has not
+  // converged: the interval is about a point short of the optimum (the coverage study's misses).
+  for (std::size_t i = 0; i < last_unit_step.size(); ++i) {
+    const ParameterInterval& u = uncertainty.parameters[i];
+    const double moved = std::abs(last_unit_step[i]) * (bounds[i].upper - bounds[i].lower);
+    if (u.identifiable && u.stderr_ > 0.0 && moved > 0.5 * u.stderr_)
+      out["warnings"].push_back("gauss-newton stopped at its budget of " + std::to_string(spec.max_evals) + " points while " + spec.fit[i] + " still moved by " +
+                                number_text(std::round(moved / u.stderr_ * 100) / 100) +
+                                " standard errors in its last step: the fit may not have converged; --max-evals " +
+                                std::to_string(spec.max_evals + static_cast<int>(n) + 1) + " or more, or --start nearer (e.g. --params this file)");
+  }
   out["objective"] = chi2;
   out["chi2_per_dof"] = chi2 / dof;
   out["residuals"] = residual_json;

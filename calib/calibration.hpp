@@ -35,7 +35,11 @@ struct FitSpec {
   ModelParameters start;                   // start point of the fitted ones, values of the others
   std::map<std::string, Bounds> bounds;    // missing: default_bounds
   int seeds = 8;                           // K seed pairs (packing k, strength k), k = 1..K
-  std::string algorithm = "bobyqa";        // bobyqa, sbplx, cobyla, neldermead
+  // gauss-newton: least squares on the residual vector (calib/least_squares_search.hpp), its max_evals
+  // counting every point, Jacobian points included, and the uncertainty from its last Jacobian
+  // (forward differences); the others: NLopt on the sum of squares (calib/box_search.hpp), then
+  // central differences at the optimum for the uncertainty.
+  std::string algorithm = "bobyqa";        // gauss-newton, bobyqa, sbplx, cobyla, neldermead
   bool global = false;                     // a DIRECT-L stage (half the evaluations) before the local search
   std::string global_algorithm = "direct-l";
   int max_evals = 40;
@@ -50,6 +54,12 @@ struct FitSpec {
   // uncertainty only (the last step of the staged procedure).
   void validate() const;
 };
+
+// The points a search is given when none is asked for: for gauss-newton 5 (n + 1), the start and
+// its Jacobian and up to four iterations, which it stops as soon as a step moves every parameter by
+// less than one standard error (the main job: two, 96 runs of K = 8 for E, sigma_w and Cw); 40 for
+// the derivative-free searches.
+int default_max_evals(const std::string& algorithm, std::size_t fitted);
 
 struct FitProgress {
   int evaluation = 0, max_evaluations = 0;

@@ -70,6 +70,34 @@ TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][sl
   CHECK(fit.json["parameters"]["sigma_w_MPa"]["stderr"].get<double>() < 0.35 * 220.0);
 }
 
+TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points and simulates nothing more for its uncertainty", "[fit][slow]") {
+  const fs::path dir = scratch("recovery_gauss_newton");
+  const ugm::Experiment data = mini_crush_data(dir);
+  ugm::FitSpec spec;
+  spec.fit = {"E_GPa", "sigma_w_MPa"};  // from the paper's 45 GPa, 300 MPa; Cw as the data were made
+  spec.start.set("cw", 0.5);
+  spec.algorithm = "gauss-newton";
+  spec.seeds = 4;
+  spec.max_evals = ugm::default_max_evals(spec.algorithm, spec.fit.size());
+  REQUIRE(spec.max_evals == 15);  // the start, its Jacobian, up to four iterations
+  spec.run.cache_dir = dir / "cache";
+  spec.run.preparation = ugm::PreparationSpec::legacy();
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
+  for (const auto& [name, value] : {std::pair{"E_GPa", 30.0}, std::pair{"sigma_w_MPa", 220.0}}) {
+    INFO(name << ": " << fit.json["parameters"][name].dump());
+    const auto& p = fit.json["parameters"][name];
+    REQUIRE(p["identifiable"].get<bool>());
+    CHECK(p["ci95"][0].get<double>() <= value);
+    CHECK(p["ci95"][1].get<double>() >= value);
+  }
+  // Every point is paid once, the Jacobian of the uncertainty among them.
+  CHECK(fit.evaluations <= 15);
+  CHECK(fit.runs_simulated == fit.evaluations * 4);
+  CHECK(fit.json["dem_runs"].get<int>() == fit.evaluations * 4);
+  CHECK(fit.json["uncertainty_method"].get<std::string>().find("forward differences") != std::string::npos);
+  CHECK(fit.best.value("E_GPa") != 45.0);  // it moved from the start
+}
+
 TEST_CASE("a parameter the data cannot see is reported as not identifiable", "[fit][slow]") {
   const fs::path dir = scratch("identifiability");
   ugm::SynthSpec truth = ugm::default_synth_spec(3);

@@ -56,25 +56,35 @@ fs::path without_provenance(const fs::path& dataset, const fs::path& out) {
   return out;
 }
 
+// A planted-effect test's data and base fit: both mini experiments made by `truth` (4 repetitions,
+// sigma_w 200 MPa, the planted candidate set by the caller), the base model fitted on the equal
+// spheres, and a diagnosis spec over them with short refits.
+struct PlantedCase {
+  ugm::Experiment graded, spheres;
+  ugm::FitRecord fit;
+  ugm::DiagnosisSpec spec;
+};
+PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth) {
+  truth.parameters.set("sigma_w_MPa", 200.0);
+  truth.run.cache_dir = shared_cache();
+  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
+  PlantedCase c{ugm::load_experiment((dir / "mini_graded").string()), ugm::load_experiment((dir / "mini_crush").string()), {}, {}};
+  ugm::RunOptions run;
+  run.cache_dir = shared_cache();
+  c.fit = base_fit(dir, c.spheres, run);  // the base model: the record read as it is
+  c.spec.run = run;
+  c.spec.refit_max_evals = 10;
+  return c;
+}
+
 }  // namespace
 
 TEST_CASE("diagnose names a planted seating offset and nothing else, holds its value and predicts the held-out graded mix better", "[diagnosis][simulation]") {
   const fs::path dir = ugm::test::scratch("diagnosis_seating");
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.set("sigma_w_MPa", 200.0);
   truth.parameters.instrument = "miscalibrated";
   truth.parameters.set("seating_offset_mm", 0.3);
-  truth.run.cache_dir = shared_cache();
-  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
-  const ugm::Experiment graded = ugm::load_experiment((dir / "mini_graded").string());
-  const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
-
-  ugm::RunOptions run;
-  run.cache_dir = shared_cache();
-  const ugm::FitRecord fit = base_fit(dir, spheres, run);  // the base model: the record read as it is
-  ugm::DiagnosisSpec spec;
-  spec.run = run;
-  spec.refit_max_evals = 10;
+  const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
   const ugm::DiagnosisPlan plan = ugm::plan_diagnosis(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   CHECK(plan.recorded >= 4);  // the fit's own K runs at its optimum
   CHECK(plan.runs == plan.points * 4 * 2);
@@ -112,19 +122,9 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   // 0.345 [0.238, 0.452], held-out chi2 from 132 to 19 (gain 95 % [86, 140]).
   const fs::path dir = ugm::test::scratch("diagnosis_fragments");
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.set("sigma_w_MPa", 200.0);
   truth.parameters.fragments = "split";
   truth.parameters.set("next_sieve_share", 0.4);
-  truth.run.cache_dir = shared_cache();
-  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
-  const ugm::Experiment graded = ugm::load_experiment((dir / "mini_graded").string());
-  const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
-  ugm::RunOptions run;
-  run.cache_dir = shared_cache();
-  const ugm::FitRecord fit = base_fit(dir, spheres, run);
-  ugm::DiagnosisSpec spec;
-  spec.run = run;
-  spec.refit_max_evals = 10;
+  const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   INFO(d.verdict.text);
   REQUIRE(d.verdict.kind == "cause");
