@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
                 c.threads.label.c_str(), best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(),
                 static_cast<unsigned long long>(c.system->neighbour_rebuilds()), c.system->wall_forces().head_N);
     if (c.threads.adaptive)
-      std::printf("; one thread chosen in %d of %d probes", c.system->thread_tuner().chose_one(), c.system->thread_tuner().decisions());
+      std::printf("; one thread chosen in %d of %d probes, the team given up between probes %d times", c.system->thread_tuner().chose_one(),
+                  c.system->thread_tuner().decisions(), c.system->thread_tuner().gave_up_team());
     if (&c != &cases.front())
       std::printf("; against %s: x%.2f best, x%.2f median", cases.front().threads.label.c_str(), best / first_best, median / first_median);
     std::printf("\n");

@@ -26,7 +26,21 @@ void ThreadTuner::step_took(double seconds, bool rebuilt_neighbours) {
   if (team_ == 1) return;
   elapsed_s_ += seconds;
   if (phase_ == Phase::run) {
-    if (elapsed_s_ >= timing_.period_s) start(Phase::probe_one);
+    if (elapsed_s_ >= timing_.period_s) {
+      start(Phase::probe_one);
+      return;
+    }
+    if (current_ == 1 || rebuilt_neighbours) return;
+    // The watch: the team's steps between probes, counted as a probe's.
+    counted_s_ += seconds;
+    if (++counted_ < timing_.min_probe_steps || counted_s_ < timing_.probe_s) return;
+    const double watched_s = counted_s_ / counted_;
+    counted_ = 0, counted_s_ = 0.0;
+    if (watched_s > one_step_s_) {
+      team_step_s_ = (2.0 * team_step_s_ + watched_s) / 3.0;
+      current_ = 1;
+      ++gave_up_team_;
+    }
     return;
   }
   if (elapsed_s_ - seconds < timing_.settle_s || rebuilt_neighbours) return;

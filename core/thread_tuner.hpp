@@ -14,7 +14,11 @@
 // - nor is a step that rebuilt the neighbour list (several steps' work, now and then);
 // - each mode's step time is averaged over its probes, the newest weighing one third: beside a
 //   busy process one probe of the team can run clear of the stalls by chance, and must not decide
-//   alone. A change of load is followed within a few periods.
+//   alone. A change of load is followed within a few periods;
+// - and while the team runs, its steps are watched as a probe's are: a team that turns out slower
+//   than one thread (a lucky probe, or a load that came after it) is given up at once, not at the
+//   next probe. The team's worst case beside a busy process is then one probe's worth of slow
+//   steps a period, where it was the whole period.
 // The defaults cost about 1 % of a run (two probes of 50 ms in 2 s).
 //
 // Results do not depend on it: the engine sums in a fixed order whatever the thread count.
@@ -42,6 +46,8 @@ class ThreadTuner {
   // Probes decided so far, and how many of them chose one thread (for a bench or a log).
   int decisions() const { return decisions_; }
   int chose_one() const { return chose_one_; }
+  // Times the watch gave the team up between probes.
+  int gave_up_team() const { return gave_up_team_; }
 
  private:
   enum class Phase { probe_one, probe_team, run };
@@ -55,7 +61,7 @@ class ThreadTuner {
   int counted_ = 0;
   double counted_s_ = 0.0;
   double one_step_s_ = 0.0, team_step_s_ = 0.0;  // 0: not measured yet
-  int decisions_ = 0, chose_one_ = 0;
+  int decisions_ = 0, chose_one_ = 0, gave_up_team_ = 0;
 };
 
 }  // namespace ugm

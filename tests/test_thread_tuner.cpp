@@ -1,6 +1,7 @@
 // The thread tuner's decisions on made-up step times: it keeps the team where the team is faster,
-// falls back to one thread beside a busy process, follows a change of load, and is not misled by
-// the settling time of a probe or a neighbour-list rebuild. No clock.
+// falls back to one thread beside a busy process, follows a change of load, gives up a team that a
+// lucky probe chose, and is not misled by the settling time of a probe or a neighbour-list
+// rebuild. No clock.
 
 #include <catch2/catch.hpp>
 
@@ -90,4 +91,29 @@ TEST_CASE("a tuner with a probe of no time is refused", "[threads]") {
   CHECK_THROWS_AS(ugm::ThreadTuner(2, timing), std::invalid_argument);
   timing.probe_s = 0.03, timing.min_probe_steps = 0;
   CHECK_THROWS_AS(ugm::ThreadTuner(2, timing), std::invalid_argument);
+}
+
+TEST_CASE("a team that a lucky probe chose is given up as soon as its steps run slower than one thread", "[threads]") {
+  // Beside a busy process the team stalls, except in its probes, which run clear of the stalls by
+  // chance: without the watch the team would keep every period it won.
+  ugm::ThreadTuner tuner(2);
+  bool in_probe = true;
+  int team_steps_between_probes = 0, steps_between_probes = 0;
+  for (int k = 0; k < 40000; ++k) {
+    const int threads = tuner.threads_for_next_step();
+    const int decisions_before = tuner.decisions();
+    const double lucky_team = 0.6e-3, stalled_team = 1.8e-3, one = 1.0e-3;
+    tuner.step_took(threads == 1 ? one : in_probe ? lucky_team : stalled_team);
+    if (!in_probe) {
+      ++steps_between_probes;
+      team_steps_between_probes += threads > 1;
+    }
+    if (tuner.decisions() > decisions_before) in_probe = false;  // a probe ended: the run phase
+    if (threads == 1 && tuner.threads_for_next_step() > 1) in_probe = true;  // the next probe's team half
+  }
+  CHECK(tuner.decisions() >= 10);
+  CHECK(tuner.gave_up_team() >= 1);
+  CHECK(tuner.gave_up_team() + tuner.chose_one() >= tuner.decisions() - 1);  // each period: one thread chosen, or the team given up
+  // Each watch needs 8 steps and 30 ms of the stalled team: under 3 % of the steps between probes.
+  CHECK(double(team_steps_between_probes) / steps_between_probes < 0.03);
 }
