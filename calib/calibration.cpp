@@ -180,7 +180,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   };
   try {
     // One point of the search: its residuals, the best so far and the progress line.
-    auto evaluate_point = [&](const std::vector<double>& at, const std::string& stage_now) -> const std::vector<double>& {
+    auto evaluate_point = [&](const std::vector<double>& at, const std::string& stage_now) -> const Residuals& {
       const ModelParameters p = to_parameters(at);
       ++result.evaluations;
       stage = stage_now;
@@ -198,15 +198,12 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
         f.stage = stage;
         progress(f);
       }
-      return r.values;
+      return r;
     };
-    auto objective_at = [&](const std::vector<double>& at, const std::string& stage_now) {
-      const std::vector<double>& r = evaluate_point(at, stage_now);
-      return std::inner_product(r.begin(), r.end(), r.begin(), 0.0);
-    };
-    if (spec.max_evals > 0 && gauss_newton) {
+    auto objective_at = [&](const std::vector<double>& at, const std::string& stage_now) { return evaluate_point(at, stage_now).sum_of_squares(); };
+    if (gauss_newton) {
       auto residuals_at = [&](const std::vector<double>& at) -> Eigen::VectorXd {
-        const std::vector<double>& r = evaluate_point(at, "gauss-newton");
+        const std::vector<double>& r = evaluate_point(at, "gauss-newton").values;
         return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
       };
       const LeastSquaresResult ls = least_squares_in_unit_box(residuals_at, x, unit_step, {spec.max_evals, spec.xtol_rel});
