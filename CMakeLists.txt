@@ -31,6 +31,19 @@ find_package(GSL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+# Studies spread over MPI ranks under mpirun: built where MPI is found unless UGM_MPI is OFF; a
+# build without it runs every study in one process, as before.
+option(UGM_MPI "Spread studies over MPI ranks when started by mpirun (needs libopenmpi-dev)" ON)
+if(UGM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+set(UGM_WITH_MPI OFF)
+if(UGM_MPI AND MPI_CXX_FOUND)
+  set(UGM_WITH_MPI ON)
+  message(STATUS "ugmcalib: MPI found, studies spread over mpirun's ranks (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "ugmcalib: built without MPI (UGM_MPI=${UGM_MPI}, MPI found: ${MPI_CXX_FOUND})")
+endif()
 
 # git describe is taken at build time (not configure time), so --version names the commit built.
 add_custom_target(ugmcalib_version_stamp ALL

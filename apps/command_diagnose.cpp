@@ -179,7 +179,7 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
   return md.str();
 }
 
-void run(const DiagnoseOptions& o, const std::string& command_line) {
+void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* farm) {
   const auto start = std::chrono::steady_clock::now();
   const FitRecord fit = fit_record_from_file(o.params);
   DiagnosisSpec spec = o.spec;
@@ -219,7 +219,7 @@ void run(const DiagnoseOptions& o, const std::string& command_line) {
   const std::int64_t study = db.begin_study("diagnosis", calibration_name, arguments);
   Diagnosis d;
   try {
-    d = diagnose(db_path, fit, experiments, spec, [&](const std::string& line) {
+    d = diagnose({db_path, farm}, fit, experiments, spec, [&](const std::string& line) {
       if (!o.quiet) std::cerr << line << "\n";
     });
     for (std::int64_t id : d.run_ids) db.link_study_run(study, id, "diagnosis");
@@ -267,7 +267,7 @@ void run(const DiagnoseOptions& o, const std::string& command_line) {
 
 }  // namespace
 
-void add_diagnose_command(CLI::App& app) {
+void add_diagnose_command(CLI::App& app, RunFarm* farm) {
   auto o = std::make_shared<DiagnoseOptions>();
   auto line = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("diagnose", "Find what a fit gets wrong, name the candidate extension that explains it, and test it on held-out experiments");
@@ -288,12 +288,12 @@ void add_diagnose_command(CLI::App& app) {
   cmd->add_option("--name", o->name, "report stem: diagnosis_<name>.md (default: the calibration set's name)");
   cmd->add_flag("--json", o->json, "print the diagnosis file on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
-  cmd->callback([o] {
+  cmd->callback([o, farm] {
     std::string command_line = "ugmcalib diagnose --params " + o->params;
     for (const std::string& e : o->experiments) command_line += " --experiment " + e;
     if (o->candidates != "all") command_line += " --candidates " + o->candidates;
     if (o->spec.seeds > 0) command_line += " --seeds " + std::to_string(o->spec.seeds);
-    run(*o, command_line);
+    run(*o, command_line, farm);
   });
 }
 

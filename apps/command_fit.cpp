@@ -130,7 +130,7 @@ void draw_fit(const Experiment& e, const ExperimentFit& part, const FitResult& r
   draw(figure, dir);
 }
 
-void run(FitOptions o) {
+void run(FitOptions o, RunFarm* farm) {
   // Everything is checked before the first simulation.
   std::vector<Experiment> experiments;
   for (const std::string& id : o.experiments) experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
@@ -211,7 +211,7 @@ void run(FitOptions o) {
   require_writable_folder(o.out);  // before the first simulation, not after the last
   check_run_options(spec.run);
   const FitResult result =
-      o.procedure == "paper" ? run_paper_procedure(db, experiment, paper, progress) : run_fit(db, experiments, spec, progress);
+      o.procedure == "paper" ? run_paper_procedure({db, farm}, experiment, paper, progress) : run_fit({db, farm}, experiments, spec, progress);
 
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
@@ -271,7 +271,7 @@ void run(FitOptions o) {
 
 }  // namespace
 
-void add_fit_command(CLI::App& app) {
+void add_fit_command(CLI::App& app, RunFarm* farm) {
   auto o = std::make_shared<FitOptions>();
   CLI::App* cmd = app.add_subcommand("fit", "Fit model parameters to an experiment's measured curves and Bg (NLopt)");
   cmd->add_option("--experiment", o->experiments,
@@ -319,7 +319,7 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "folder of fit_<name>.json and its plots")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result file on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, farm] { run(*o, farm); });
 }
 
 }  // namespace ugm::apps

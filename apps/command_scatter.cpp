@@ -105,7 +105,7 @@ void draw_anatomy(const nlohmann::ordered_json& j, const std::vector<LoadingCurv
   draw(figure, dir);
 }
 
-void run(ScatterOptions o) {
+void run(ScatterOptions o, RunFarm* farm) {
   if (o.speed_mm_per_s > 0.0) o.spec.run.speed_mm_per_s = o.speed_mm_per_s;
   o.spec.validate();
   const Experiment experiment = load_experiment_and_warn(o.experiment, o.experiments_root);
@@ -121,7 +121,7 @@ void run(ScatterOptions o) {
                                              {"speed_mm_per_s", o.speed_mm_per_s > 0.0 ? nlohmann::json(o.speed_mm_per_s) : nlohmann::json(nullptr)}});
   ScatterStudy s;
   try {
-    s = seed_scatter_study(db_path, experiment, parameters, o.spec, [&](const std::string& line) {
+    s = seed_scatter_study({db_path, farm}, experiment, parameters, o.spec, [&](const std::string& line) {
       if (!o.quiet) std::cerr << line << "\n";
     });
   } catch (const std::exception& error) {
@@ -201,7 +201,7 @@ void run(ScatterOptions o) {
 
 }  // namespace
 
-void add_scatter_command(CLI::App& app) {
+void add_scatter_command(CLI::App& app, RunFarm* farm) {
   auto o = std::make_shared<ScatterOptions>();
   CLI::App* cmd = app.add_subcommand("scatter", "Seed scatter of Bg and of the force, for one or more Weibull moduli m");
   cmd->add_option("--experiment", o->experiment, "experiment id under experiments/, or a folder")->required();
@@ -220,7 +220,7 @@ void add_scatter_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "folder of scatter_<experiment>.json and its plot")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, farm] { run(*o, farm); });
 }
 
 }  // namespace ugm::apps

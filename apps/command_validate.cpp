@@ -88,7 +88,7 @@ std::optional<nlohmann::json> recorded_preparation(const std::filesystem::path& 
   return j["preparation"];
 }
 
-void run(const ValidateOptions& o) {
+void run(const ValidateOptions& o, RunFarm* farm) {
   // Everything is read and checked before the first simulation.
   ValidationSpec spec = o.spec;
   spec.propagate = !o.no_propagate;
@@ -125,7 +125,7 @@ void run(const ValidateOptions& o) {
   int simulated = 0, reused = 0;
   try {
     for (const Experiment& e : experiments) {
-      results.push_back(validate_experiment(db_path, e, parameters, uncertainty, spec, say));
+      results.push_back(validate_experiment({db_path, farm}, e, parameters, uncertainty, spec, say));
       for (const auto& id : results.back().json["run_ids"]) db.link_study_run(study, id.get<std::int64_t>(), e.id);
       simulated += results.back().simulated, reused += results.back().reused;
       rows.push_back(results.back().json);
@@ -196,7 +196,7 @@ void run(const ValidateOptions& o) {
 
 }  // namespace
 
-void add_validate_command(CLI::App& app) {
+void add_validate_command(CLI::App& app, RunFarm* farm) {
   auto o = std::make_shared<ValidateOptions>();
   CLI::App* cmd = app.add_subcommand("validate", "Simulate held-out experiments with fitted parameters and compare with their measurements");
   cmd->add_option("--params", o->params, "fit result file (fit_*.json)")->required();
@@ -212,7 +212,7 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--name", o->name, "file stem: <name>.json, <name>_<experiment>.png")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the validation file on stdout");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o, farm] { run(*o, farm); });
 }
 
 }  // namespace ugm::apps

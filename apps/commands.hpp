@@ -4,6 +4,9 @@
 namespace CLI {
 class App;
 }
+namespace ugm {
+class RunFarm;
+}
 
 namespace ugm::apps {
 
@@ -15,10 +18,11 @@ void add_reproduction_report(CLI::App& report);  // `report reproduction`, under
 void add_synth_command(CLI::App& app);
 void add_experiments_command(CLI::App& app);
 void add_runs_command(CLI::App& app);
-void add_fit_command(CLI::App& app);
-void add_validate_command(CLI::App& app);
-void add_diagnose_command(CLI::App& app);
-void add_scatter_command(CLI::App& app);
+// The studies: `farm`, when given (under mpirun), simulates their runs on the worker ranks.
+void add_fit_command(CLI::App& app, RunFarm* farm = nullptr);
+void add_validate_command(CLI::App& app, RunFarm* farm = nullptr);
+void add_diagnose_command(CLI::App& app, RunFarm* farm = nullptr);
+void add_scatter_command(CLI::App& app, RunFarm* farm = nullptr);
 void add_prepare_command(CLI::App& app);
 
 }  // namespace ugm::apps

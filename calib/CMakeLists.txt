@@ -31,3 +31,10 @@ add_library(ugm_calib
   paper_findings.cpp
   paper_verdicts.cpp)
 target_link_libraries(ugm_calib PUBLIC ugm_io GSL::gsl SQLite::SQLite3 NLopt::nlopt Eigen3::Eigen)
+
+# Studies spread over MPI ranks (calib/mpi_run_farm.hpp), where the top level found MPI.
+if(UGM_WITH_MPI)
+  target_sources(ugm_calib PRIVATE mpi_run_farm.cpp)
+  target_link_libraries(ugm_calib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(ugm_calib PUBLIC UGM_HAVE_MPI=1)
+endif()

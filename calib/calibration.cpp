@@ -110,12 +110,12 @@ std::string fit_name_of(const std::vector<Experiment>& experiments) {
   return name;
 }
 
-FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
+FitResult run_fit(const RunPlace& database, const Experiment& experiment, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress) {
   return run_fit(database, std::vector<Experiment>{experiment}, spec, progress);
 }
 
-FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
+FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress) {
   spec.validate();
   check_fit_experiments(experiments);
@@ -142,7 +142,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
                                       {"seeds", spec.seeds}, {"algorithm", spec.algorithm}, {"global", spec.global},
                                       {"max_evals", spec.max_evals}, {"objective", spec.objective.to_json()}};
   if (joint) arguments["experiments"] = ids;
-  RunDatabase db(database);
+  RunDatabase db(database.file);
   const std::int64_t study = db.begin_study("calibration", fit_name, arguments);
 
   FitResult result;
@@ -386,7 +386,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   out["run_ids"] = all_runs;  // ids of `database`; the keys find the same runs in any database
   out["run_keys"] = db.simulation_keys(all_runs);
   out["study_id"] = study;
-  out["database"] = database.string();
+  out["database"] = database.file.string();
   out["wall_s"] = wall_s;
   out["code_version"] = build_version();
   out["physics_version"] = physics_version;
@@ -402,7 +402,7 @@ FitResult run_fit(const std::filesystem::path& database, const std::vector<Exper
   return result;
 }
 
-SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SeedRuns simulate_seeds(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec) {
   return simulate_seed_pairs(database, experiment, parameters, fit_seed_pairs(spec.seeds), spec.run, spec.parallel_seeds);
 }

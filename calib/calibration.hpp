@@ -86,12 +86,12 @@ struct FitResult {
   int evaluations = 0, runs_simulated = 0, runs_reused = 0;
 };
 
-FitResult run_fit(const std::filesystem::path& database, const Experiment& experiment, const FitSpec& spec,
+FitResult run_fit(const RunPlace& database, const Experiment& experiment, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress = {});
 // A joint fit: one objective, the residuals of every experiment one after the other (each scaled by
 // its own repetitions and seed scatter), the same K seed pairs in each; what one load level cannot
 // pin (Cw) two may. The study and the result are named after the ids joined by "_and_".
-FitResult run_fit(const std::filesystem::path& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
+FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& experiments, const FitSpec& spec,
                   const std::function<void(const FitProgress&)>& progress = {});
 // At least one experiment, none given twice (each enters the objective once); throws otherwise.
 void check_fit_experiments(const std::vector<Experiment>& experiments);
@@ -100,7 +100,7 @@ std::string fit_name_of(const std::vector<Experiment>& experiments);
 
 // The K seed pairs (k, k), k = 1..K, of one parameter point (calib/seed_runs.hpp): the fit's
 // common random numbers, with the fit's run options and parallel seeds.
-SeedRuns simulate_seeds(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SeedRuns simulate_seeds(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                         const FitSpec& spec);
 
 }  // namespace ugm

@@ -107,7 +107,7 @@ std::string DiagnosisPlan::text() const {
   return line;
 }
 
-DiagnosisPlan plan_diagnosis(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& given,
+DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& given,
                              const DiagnosisSpec& spec) {
   const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
   const int K = seeds_of(fit, spec);
@@ -119,7 +119,7 @@ DiagnosisPlan plan_diagnosis(const std::filesystem::path& database, const FitRec
     if (distinct.insert(memo_key(p)).second) unique.push_back(p);
   DiagnosisPlan plan;
   plan.points = static_cast<int>(unique.size());
-  RunDatabase db(database);
+  RunDatabase db(database.file);
   double seconds = 0.0;
   bool timed = true;
   for (const Experiment& e : experiments) {
@@ -190,7 +190,7 @@ nlohmann::ordered_json Diagnosis::to_json() const {
           {"runs_reused", runs_reused}};
 }
 
-Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& given,
+Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& given,
                    const DiagnosisSpec& spec, const std::function<void(const std::string&)>& progress) {
   auto say = [&](const std::string& line) {
     if (progress) progress(line);

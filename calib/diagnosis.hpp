@@ -50,7 +50,7 @@ struct DiagnosisPlan {
   int extended_fit_runs_at_most = 0;    // per confirmed candidate: (max evals + Jacobian) x K x calibration
   std::string text() const;
 };
-DiagnosisPlan plan_diagnosis(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
+DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
                              const DiagnosisSpec& spec);
 
 struct CandidateConfirmation {
@@ -79,7 +79,7 @@ struct Diagnosis {
 };
 
 // progress hears of each stage and of each run that lands.
-Diagnosis diagnose(const std::filesystem::path& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
+Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& experiments,
                    const DiagnosisSpec& spec, const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace ugm

@@ -11,7 +11,7 @@ std::vector<double> memo_key(const ModelParameters& p) {
   return key;
 }
 
-JointObjective::JointObjective(std::filesystem::path database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
+JointObjective::JointObjective(RunPlace database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
                                const ModelParameters& reading, int seeds, RunOptions run, int parallel_seeds)
     : database_(std::move(database)), experiments_(experiments), objective_(objective), seeds_(seeds), run_(std::move(run)),
       parallel_seeds_(parallel_seeds) {

@@ -26,7 +26,7 @@ class JointObjective {
 
   // Each record is read as `reading`'s instrument reads it (instrument parameters are not fitted).
   // With several experiments each residual is named "ID: ..."; with one, plainly.
-  JointObjective(std::filesystem::path database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
+  JointObjective(RunPlace database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
                  const ModelParameters& reading, int seeds, RunOptions run, int parallel_seeds);
 
   // pool_seed_scatter: this point's seeds give each experiment the seed scatter pooled into its
@@ -46,7 +46,7 @@ class JointObjective {
   int seeds() const { return seeds_; }
 
  private:
-  std::filesystem::path database_;
+  RunPlace database_;
   std::vector<Experiment> experiments_;
   ObjectiveSpec objective_;
   std::vector<MeasuredTargets> targets_;

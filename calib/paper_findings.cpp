@@ -184,7 +184,7 @@ double upper_output(const RunResult& r, double force_N) { return upper_secant_st
 double bg_output(const RunResult& r, double) { return r.bg_percent; }
 }  // namespace
 
-SensitivityStudy parameter_sensitivity(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SensitivityStudy parameter_sensitivity(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                                        const std::vector<std::string>& names, double relative_step, double initial_force_kN,
                                        const FitSpec& seeds_and_run) {
   if (!(relative_step > 0.0 && relative_step < 1.0))

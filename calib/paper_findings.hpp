@@ -90,7 +90,7 @@ struct SensitivityStudy {
 // The two secant stiffnesses of one run, N/m; NaN when the curve does not reach the force.
 double initial_secant_stiffness(const CompressionOutcome& test, double force_N);
 double upper_secant_stiffness(const CompressionOutcome& test, double from_force_N);
-SensitivityStudy parameter_sensitivity(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SensitivityStudy parameter_sensitivity(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                                        const std::vector<std::string>& names, double relative_step, double initial_force_kN,
                                        const FitSpec& seeds_and_run);
 

@@ -81,7 +81,7 @@ MFromScatter m_for_scatter(const std::vector<double>& m, const std::vector<doubl
   return {m[order.back()], false, true};  // not monotonic beyond the last crossing
 }
 
-FitResult run_paper_procedure(const std::filesystem::path& database, const Experiment& experiment, const PaperProcedureSpec& spec,
+FitResult run_paper_procedure(const RunPlace& database, const Experiment& experiment, const PaperProcedureSpec& spec,
                               const std::function<void(const FitProgress&)>& progress) {
   spec.validate(experiment);
   const auto start_time = std::chrono::steady_clock::now();
@@ -116,7 +116,7 @@ FitResult run_paper_procedure(const std::filesystem::path& database, const Exper
   FitResult result = run_fit(database, experiment, s3, prefixed(progress, "stage 3, joint uncertainty"));
 
   // Stage 4: m from the seed scatter of Bg.
-  RunDatabase db(database);
+  RunDatabase db(database.file);
   const std::int64_t study = db.begin_study("calibration", experiment.id,
                                             {{"procedure", "paper"}, {"initial_part_kN", spec.initial_part_kN}, {"m_candidates", spec.m_candidates},
                                              {"seeds", spec.base.seeds}, {"stage_studies", {r1.json["study_id"], r2.json["study_id"], result.json["study_id"]}}});

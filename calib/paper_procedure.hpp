@@ -38,7 +38,7 @@ struct MFromScatter {
 };
 MFromScatter m_for_scatter(const std::vector<double>& m, const std::vector<double>& seed_sd_percent, double measured_sd_percent);
 
-FitResult run_paper_procedure(const std::filesystem::path& database, const Experiment& experiment, const PaperProcedureSpec& spec,
+FitResult run_paper_procedure(const RunPlace& database, const Experiment& experiment, const PaperProcedureSpec& spec,
                               const std::function<void(const FitProgress&)>& progress = {});
 
 }  // namespace ugm

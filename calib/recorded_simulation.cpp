@@ -8,6 +8,23 @@
 
 namespace ugm {
 
+RecordedRun record_simulated(RunDatabase& db, std::int64_t id, RunResult result, const RunOptions& options) {
+  // A result that is not quasi-static is not a measurement of the model: recorded as failed, so no
+  // later call reuses it.
+  if (result.compression.max_inertial_number > max_quasi_static_inertial_number) {
+    const std::string diagnosis = "not quasi-static: the largest inertial number after the preload is " +
+                                  number_text(result.compression.max_inertial_number, 3) + ", above " +
+                                  number_text(max_quasi_static_inertial_number) +
+                                  (options.speed_mm_per_s ? " (head speed " + number_text(*options.speed_mm_per_s) +
+                                                                " mm/s; a lower --speed-mm-per-s, or none, lets the head speed follow the inertial number)"
+                                                          : std::string(" (the head speed control did not hold it)"));
+    db.fail_run(id, diagnosis);
+    throw std::runtime_error("run " + std::to_string(id) + " recorded as failed: " + diagnosis);
+  }
+  db.finish_run(id, result);
+  return {std::move(result), id, false};
+}
+
 RecordedRun simulate_recorded(RunDatabase& db, const Experiment& experiment, const ModelParameters& parameters,
                               const RunOptions& options, const SimulationHooks& hooks, bool fresh) {
   parameters.validate();
@@ -24,20 +41,7 @@ RecordedRun simulate_recorded(RunDatabase& db, const Experiment& experiment, con
     db.fail_run(id, error.what());
     throw;
   }
-  // A result that is not quasi-static is not a measurement of the model: recorded as failed, so no
-  // later call reuses it.
-  if (result.compression.max_inertial_number > max_quasi_static_inertial_number) {
-    const std::string diagnosis = "not quasi-static: the largest inertial number after the preload is " +
-                                  number_text(result.compression.max_inertial_number, 3) + ", above " +
-                                  number_text(max_quasi_static_inertial_number) +
-                                  (options.speed_mm_per_s ? " (head speed " + number_text(*options.speed_mm_per_s) +
-                                                                " mm/s; a lower --speed-mm-per-s, or none, lets the head speed follow the inertial number)"
-                                                          : std::string(" (the head speed control did not hold it)"));
-    db.fail_run(id, diagnosis);
-    throw std::runtime_error("run " + std::to_string(id) + " recorded as failed: " + diagnosis);
-  }
-  db.finish_run(id, result);
-  return {std::move(result), id, false};
+  return record_simulated(db, id, std::move(result), options);
 }
 
 }  // namespace ugm

@@ -15,6 +15,11 @@ struct RecordedRun {
   bool reused = false;
 };
 
+// The second half of simulate_recorded, for a run begun with db.begin_run and simulated elsewhere
+// (an MPI worker rank): records `result` as done, or as failed when it is not quasi-static (and
+// throws, naming the run), exactly as a run simulated here would be.
+RecordedRun record_simulated(RunDatabase& db, std::int64_t run_id, RunResult result, const RunOptions& options);
+
 RecordedRun simulate_recorded(RunDatabase& db, const Experiment& experiment, const ModelParameters& parameters,
                               const RunOptions& options, const SimulationHooks& hooks = {}, bool fresh = false);
 

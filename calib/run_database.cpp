@@ -249,7 +249,8 @@ std::optional<std::int64_t> RunDatabase::find_done(const std::string& key) {
 }
 
 std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& p, const RunOptions& o, const std::string& key,
-                                    int threads) {
+                                    int threads, const std::optional<RunProcess>& process) {
+  const RunProcess where = process ? *process : RunProcess{this_host(), static_cast<std::int64_t>(getpid())};
   std::vector<std::filesystem::path> files{e.definition_file};
   for (const auto& r : e.repetitions)
     if (!r.curve_file.empty()) files.push_back(r.curve_file);
@@ -277,7 +278,7 @@ std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& 
   for (std::size_t k = 0; k < columns.size(); ++k) s.bind(7 + static_cast<int>(k), p.value(columns[k]));
   s.bind(next, static_cast<std::int64_t>(o.packing_seed)).bind(next + 1, static_cast<std::int64_t>(o.strength_seed));
   s.bind(next + 2, options.dump()).bind(next + 3, std::string(physics_version)).bind(next + 4, std::string(build_version()));
-  s.bind(next + 5, this_host()).bind(next + 6, static_cast<std::int64_t>(getpid())).bind(next + 7, static_cast<std::int64_t>(threads));
+  s.bind(next + 5, where.host).bind(next + 6, where.pid).bind(next + 7, static_cast<std::int64_t>(threads));
   s.run();
   return db_.last_insert_id();
 }

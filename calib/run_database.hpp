@@ -24,6 +24,12 @@ namespace ugm {
 
 inline constexpr int run_database_schema_version = 4;
 
+// The process a run is simulated in, as its row records it.
+struct RunProcess {
+  std::string host;
+  std::int64_t pid = 0;
+};
+
 // --db, else $UGMCALIB_DB, else ugmcalib-runs.sqlite in the current directory.
 std::filesystem::path default_run_database_path(const std::string& given);
 
@@ -44,8 +50,10 @@ class RunDatabase {
   SqliteConnection& connection() { return db_; }
 
   std::optional<std::int64_t> find_done(const std::string& simulation_key);
+  // `process` is where the simulation runs (host and pid, for the interrupted status): this process
+  // unless given, an MPI worker rank's otherwise.
   std::int64_t begin_run(const Experiment& experiment, const ModelParameters& parameters, const RunOptions& options,
-                         const std::string& simulation_key, int threads);
+                         const std::string& simulation_key, int threads, const std::optional<RunProcess>& process = std::nullopt);
   void finish_run(std::int64_t run_id, const RunResult& result);
   void fail_run(std::int64_t run_id, const std::string& error);
   RunResult load_result(std::int64_t run_id);

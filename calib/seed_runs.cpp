@@ -17,7 +17,7 @@ std::vector<SeedPair> fit_seed_pairs(int seeds) {
   return pairs;
 }
 
-SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                              const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds,
                              const std::function<void(const std::string&)>& finished) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -48,7 +48,7 @@ SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experi
   // alone: a lone missing seed runs on every core, not on its share of K.
   std::vector<int> missing;
   {
-    RunDatabase db(database);
+    RunDatabase db(database.file);
     for (int k = 0; k < count; ++k) {
       const RunOptions o = options_for(k);
       if (const auto id = db.find_done(simulation_key(experiment, parameters, o))) {
@@ -63,6 +63,24 @@ SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experi
     }
   }
   const int to_simulate = static_cast<int>(missing.size());
+  if (database.farm && to_simulate > 0) {
+    // The worker ranks simulate; --threads, when given, is each one's thread count, else each takes
+    // its share of its own node's free cores.
+    std::vector<FarmTask> tasks;
+    for (int k : missing) tasks.push_back({&experiment, &parameters, options_for(k)});
+    RunDatabase db(database.file);
+    const std::vector<RecordedRun> landed = database.farm->simulate(db, tasks, [&](std::size_t j, const RecordedRun& r) {
+      tell(tasks[j].options, r);
+    });
+    for (std::size_t j = 0; j < landed.size(); ++j) {
+      const auto k = static_cast<std::size_t>(missing[j]);
+      out.runs[k] = landed[j].result;
+      out.run_ids[k] = landed[j].run_id;
+      reused[k] = landed[j].reused;
+    }
+    for (char r : reused) (r ? out.reused : out.simulated) += 1;
+    return out;
+  }
   const int wanted = parallel_seeds > 0 ? parallel_seeds : std::min(cores, count);
   const int parallel = std::max(1, std::min(wanted, to_simulate));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(parallel));
@@ -70,7 +88,7 @@ SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experi
   for (int w = 0; w < parallel && to_simulate > 0; ++w)
     workers.emplace_back([&, w] {
       try {
-        RunDatabase db(database);
+        RunDatabase db(database.file);
         for (int j = w; j < to_simulate; j += parallel) {
           const int k = missing[static_cast<std::size_t>(j)];
           RunOptions o = options_for(k);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/run_farm.hpp"
 #include "io/simulation.hpp"
 
 namespace ugm {
@@ -30,7 +31,7 @@ std::vector<SeedPair> fit_seed_pairs(int seeds);
 // parallel_seeds 0: as many at once as there are cores (or pairs to simulate, if fewer); the cores
 // are shared among the runs still to simulate, which does not change a result (decision 19).
 // `finished`, when given, hears of each run as it lands (from the worker threads, one at a time).
-SeedRuns simulate_seed_pairs(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                              const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0,
                              const std::function<void(const std::string&)>& finished = {});
 

@@ -139,7 +139,7 @@ std::vector<SeedPair> scatter_seed_pairs(const std::string& vary, int seeds, std
   return pairs;
 }
 
-ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& recorded, const ModelParameters& parameters,
+ScatterStudy seed_scatter_study(const RunPlace& database, const Experiment& recorded, const ModelParameters& parameters,
                                 const ScatterSpec& spec, const std::function<void(const std::string&)>& progress) {
   spec.validate();
   const Experiment experiment = as_read_by(recorded, parameters);

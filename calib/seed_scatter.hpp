@@ -44,7 +44,7 @@ struct ScatterStudy {
   std::vector<std::int64_t> run_ids;
 };
 
-ScatterStudy seed_scatter_study(const std::filesystem::path& database, const Experiment& experiment, const ModelParameters& parameters,
+ScatterStudy seed_scatter_study(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                                 const ScatterSpec& spec, const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace ugm

@@ -112,7 +112,7 @@ CurveComparison compare_curves(const Experiment& experiment, const std::vector<R
   return c;
 }
 
-ExperimentValidation validate_experiment(const std::filesystem::path& database, const Experiment& recorded,
+ExperimentValidation validate_experiment(const RunPlace& database, const Experiment& recorded,
                                          const ModelParameters& parameters, const ParameterUncertainty& uncertainty,
                                          const ValidationSpec& spec, const std::function<void(const std::string&)>& progress) {
   spec.validate();
@@ -238,7 +238,7 @@ ExperimentValidation validate_experiment(const std::filesystem::path& database, 
   j["runs_simulated"] = out.simulated;
   j["runs_reused"] = out.reused;
   j["run_ids"] = run_ids;  // ids of `database`; the keys find the same runs in any database
-  j["run_keys"] = RunDatabase(database).simulation_keys(run_ids);
+  j["run_keys"] = RunDatabase(database.file).simulation_keys(run_ids);
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.json = j;
   return out;

@@ -55,7 +55,7 @@ struct ExperimentValidation {
 };
 
 // Throws std::invalid_argument (before any simulation) for an experiment without measurements.
-ExperimentValidation validate_experiment(const std::filesystem::path& database, const Experiment& experiment,
+ExperimentValidation validate_experiment(const RunPlace& database, const Experiment& experiment,
                                          const ModelParameters& parameters, const ParameterUncertainty& uncertainty,
                                          const ValidationSpec& spec, const std::function<void(const std::string&)>& progress = {});
 

@@ -11,5 +11,6 @@ add_library(ugm_io
   packing_store.cpp
   vtk_snapshot.cpp
   model_parameters_json.cpp
+  run_message.cpp
   simulation.cpp)
 target_link_libraries(ugm_io PUBLIC ugm_core nlohmann_json::nlohmann_json OpenSSL::Crypto)

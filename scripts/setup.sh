@@ -13,6 +13,7 @@ packages=(
   libssl-dev           # SHA-256 content hashes (OpenSSL)
   catch2               # tests (v2)
   libcli11-dev         # command line
+  libopenmpi-dev openmpi-bin      # studies over MPI ranks (mpirun)
   gnuplot-nox          # figures (PNG via pngcairo)
   # OpenMP comes with g++ (libgomp).
 )

@@ -237,6 +237,18 @@ add_test(NAME cli.scatter_rejects_one_seed
   COMMAND ${expect} 1 "--seeds 1: a scatter needs at least 2 seeds" ${cli} scatter --experiment ${handmade} --seeds 1 --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
 add_test(NAME cli.scatter_rejects_unknown_vary
   COMMAND ${expect} 1 "--vary 'weather': expected strength, packing or both" ${cli} scatter --experiment ${handmade} --vary weather --db ${CMAKE_CURRENT_BINARY_DIR}/scatter_bad.sqlite)
+if(UGM_WITH_MPI)
+  # mpi.reference is the fit without MPI the others compare with, made once.
+  foreach(mode reference same worker_killed_job_goes_on worker_killed_job_stops)
+    add_test(NAME mpi.${mode} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh ${mode} ${cli} ${mini} ${MPIEXEC_EXECUTABLE}
+                                          ${CMAKE_CURRENT_BINARY_DIR}/mpi_${mode} ${CMAKE_CURRENT_BINARY_DIR}/mpi_reference)
+    if(mode STREQUAL reference)
+      set_tests_properties(mpi.${mode} PROPERTIES ENVIRONMENT "${test_environment}" FIXTURES_SETUP mpi_reference)
+    else()
+      set_tests_properties(mpi.${mode} PROPERTIES ENVIRONMENT "${test_environment}" FIXTURES_REQUIRED mpi_reference)
+    endif()
+  endforeach()
+endif()
 add_test(NAME fit.resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit_resume_test.sh ${cli} ${mini} ${CMAKE_CURRENT_BINARY_DIR}/fit_resume)
 add_test(NAME report.reproduction_rows_figures_reuse
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction_test.sh ${cli} ${CMAKE_CURRENT_SOURCE_DIR}/experiments ${CMAKE_CURRENT_BINARY_DIR}/reproduction_work)
