@@ -82,6 +82,8 @@ MpiSession::MpiSession(int& argc, char**& argv) {
   const int workers_here = std::max(1, on_node - drivers_here);
   const int node_cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   worker_threads_ = std::max(1, std::min(cores_this_process_may_use(), node_cores / workers_here));
+  // OMP_NUM_THREADS is the user's own word on threads per process: it wins over the share.
+  if (const char* omp = std::getenv("OMP_NUM_THREADS"); omp && std::atoi(omp) > 0) worker_threads_ = std::atoi(omp);
 }
 
 MpiSession::~MpiSession() {

@@ -39,7 +39,8 @@ class MpiSession {
   int rank() const { return rank_; }
   int size() const { return size_; }
   // A worker's threads when --threads is not given: its share of the cores it may use on its node
-  // (its affinity mask, divided among the worker ranks there; rank 0 waits passively, uses none).
+  // (its affinity mask, divided among the worker ranks there; rank 0 waits passively, uses none),
+  // or OMP_NUM_THREADS when set.
   int worker_threads() const { return worker_threads_; }
   bool heartbeats() const { return thread_multiple_; }
   // After the job was stopped, MPI_Finalize would wait for ranks that are gone: skip it.
