@@ -280,7 +280,7 @@ void add_diagnose_command(CLI::App& app, RunFarm* farm) {
   cmd->add_option("--refit-max-evals", o->spec.refit_max_evals, "evaluations per extended fit")->capture_default_str();
   cmd->add_flag("--no-propagate", o->no_propagate, "leave the fit's parameter uncertainty out of the signatures (no +1 se runs)");
   cmd->add_flag("--plan", o->plan_only, "print the runs and the time it would take, and stop");
-  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");

@@ -312,7 +312,7 @@ void add_fit_command(CLI::App& app, RunFarm* farm) {
                   "most parameter points (each K simulations): 40 by default besides the Jacobian at the optimum; gauss-newton counts its "
                   "Jacobian points and takes at most 5 (n + 1) for n fitted parameters by default (the start, its Jacobian, four "
                   "iterations; it stops once a step moves each parameter by less than one standard error)");
-  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");

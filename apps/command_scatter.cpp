@@ -212,7 +212,7 @@ void add_scatter_command(CLI::App& app, RunFarm* farm) {
       ->capture_default_str();
   cmd->add_option("--vary", o->spec.vary, "strength (packing seed first-seed), packing (strength seed first-seed) or both")->capture_default_str();
   cmd->add_option("--m", o->spec.m_values, "Weibull moduli, comma-separated (default: the parameter set's)")->delimiter(',');
-  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   add_preparation_options(*cmd, o->spec.run.preparation);
   add_speed_option(*cmd, o->speed_mm_per_s, "fixed head speed; default: controlled by the inertial number");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();

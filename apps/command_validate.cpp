@@ -204,7 +204,7 @@ void add_validate_command(CLI::App& app, RunFarm* farm) {
   cmd->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs per experiment")->capture_default_str();
   cmd->add_flag("--no-propagate", o->no_propagate, "skip the +1 se runs that carry the fit's parameter uncertainty into the verdict");
-  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core)");
+  add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");

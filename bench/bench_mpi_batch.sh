@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A batch of single-size seeds (a `scatter` study: one packing, SEEDS strength seeds) spread over 1
-# and 2 MPI worker ranks of one thread each, beside the same batch without MPI, in interleaved
+# A validation batch of single-size seeds (`validate --no-propagate` of the shipped single_35kN fit
+# on EXPERIMENT, SEEDS seed pairs) spread over 1 and 2 MPI worker ranks of one thread each, beside the same batch without MPI, in interleaved
 # rounds; prints each round, the best of each, the speed-up from 1 to 2 ranks, what rank 0 spends
 # per run handing out and recording, and the number of ranks that cost lets it keep busy. Not a test.
 #
@@ -20,10 +20,11 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-study=(scatter --experiment "$experiment" --experiments-root "$root/experiments" --vary strength --cache cache --quiet)
+study=(validate --params "$root/results/fit_single_35kN.json" --experiment "$experiment" --experiments-root "$root/experiments"
+       --no-propagate --cache cache --quiet)
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; $(git -C "$root" rev-parse --short HEAD)"
-echo "$experiment, $seeds strength seeds of one packing, $rounds rounds; one thread per worker rank"
-"$cli" "${study[@]}" --seeds 2 --db warm.sqlite --out warm >/dev/null  # the packing, cached for all
+echo "validate $experiment, $seeds seed pairs, $rounds rounds; one thread per worker rank; packings cached first"
+"$cli" "${study[@]}" --seeds "$seeds" --db warm.sqlite --out warm >/dev/null  # the packings, cached for all
 seconds() { local t0 t1; t0=$(date +%s.%N); "$@" >/dev/null 2>>"$work/err"; t1=$(date +%s.%N); awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }'; }
 declare -A best=()
 keep_best() { awk -v a="${best[$1]:-1e99}" -v b="$2" 'BEGIN { exit !(b < a) }' && best[$1]=$2 || true; }

@@ -64,10 +64,13 @@ SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experim
   }
   const int to_simulate = static_cast<int>(missing.size());
   if (database.farm && to_simulate > 0) {
-    // The worker ranks simulate; --threads, when given, is each one's thread count, else each takes
-    // its share of its own node's free cores.
+    // The worker ranks simulate, side by side: a study's --threads (parallel_seeds), when given, is
+    // each one's thread count, else each takes its share of its own node's free cores.
     std::vector<FarmTask> tasks;
-    for (int k : missing) tasks.push_back({&experiment, &parameters, options_for(k)});
+    for (int k : missing) {
+      tasks.push_back({&experiment, &parameters, options_for(k)});
+      if (parallel_seeds > 0) tasks.back().options.threads = parallel_seeds;
+    }
     RunDatabase db(database.file);
     const std::vector<RecordedRun> landed = database.farm->simulate(db, tasks, [&](std::size_t j, const RecordedRun& r) {
       tell(tasks[j].options, r);

@@ -31,6 +31,8 @@ std::vector<SeedPair> fit_seed_pairs(int seeds);
 // parallel_seeds 0: as many at once as there are cores (or pairs to simulate, if fewer); the cores
 // are shared among the runs still to simulate, which does not change a result (decision 19).
 // `finished`, when given, hears of each run as it lands (from the worker threads, one at a time).
+// With a farm (database.farm, under mpirun) its ranks simulate the runs missing, parallel_seeds
+// being each rank's thread count when above 0.
 SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
                              const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0,
                              const std::function<void(const std::string&)>& finished = {});
