@@ -16,6 +16,7 @@
 #include "calib/mpi_run_farm.hpp"
 #endif
 
+#ifdef UGM_HAVE_MPI
 namespace {
 
 // How long a worker rank may send nothing (no heartbeat) before rank 0 gives it up, when the job
@@ -31,6 +32,7 @@ double mpi_lost_after_s() {
 }
 
 }  // namespace
+#endif
 
 int main(int argc, char** argv) {
   // Under mpirun, ranks 1..N-1 simulate what rank 0 hands out and never see the command line;
@@ -39,6 +41,15 @@ int main(int argc, char** argv) {
   std::optional<ugm::MpiSession> mpi;  // declared first: finalized after the farm has stopped the workers
 #endif
   std::unique_ptr<ugm::RunFarm> farm;
+#ifndef UGM_HAVE_MPI
+  // Started as N ranks, a build without MPI would run the whole study N times into one database.
+  for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* n = std::getenv(size); n && std::atoi(n) > 1) {
+      std::cerr << "ugmcalib: error: started as " << n << " MPI ranks (" << size << "), but this ugmcalib was built without MPI "
+                << "(UGM_MPI=OFF, or no libopenmpi-dev); rebuild with MPI, or run it without mpirun\n";
+      return 1;
+    }
+#endif
 #ifdef UGM_HAVE_MPI
   ugm::MpiRunFarm* mpi_farm = nullptr;
   try {
