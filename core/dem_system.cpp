@@ -160,33 +160,31 @@ void DemSystem::rebuild_neighbours() {
   ++rebuilds_;
 }
 
-DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum) {
+inline double DemSystem::wall_overlap(std::uint32_t i, int wall) const {
   const Particles& p = particles_;
   const double r = p.radius[i];
-  double overlap;
+  if (wall == 0) return r - p.z[i];
+  if (wall == 1) {
+    const double rho_sq = p.x[i] * p.x[i] + p.y[i] * p.y[i];
+    const double clear = mould_.inner_radius_m - r;
+    if (clear > 0.0 && rho_sq < clear * clear) return -1.0;  // the usual case: nowhere near the mould
+    return std::sqrt(rho_sq) + r - mould_.inner_radius_m;
+  }
+  return mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0;
+}
+
+DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum) {
+  const Particles& p = particles_;
   Eigen::Vector3d normal;  // from the wall into the particle
   Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
   if (wall == 0) {
-    overlap = r - p.z[i];
     normal = Eigen::Vector3d(0, 0, 1);
   } else if (wall == 1) {
-    const double rho_sq = p.x[i] * p.x[i] + p.y[i] * p.y[i];
-    const double clear = mould_.inner_radius_m - r;
-    if (clear > 0.0 && rho_sq < clear * clear) {  // the usual case: nowhere near the mould
-      clear_wall_contact(wall, i);
-      return {};
-    }
-    const double rho = std::sqrt(rho_sq);
-    overlap = rho + r - mould_.inner_radius_m;
+    const double rho = std::sqrt(p.x[i] * p.x[i] + p.y[i] * p.y[i]);
     normal = rho > 0.0 ? Eigen::Vector3d(-p.x[i] / rho, -p.y[i] / rho, 0.0) : Eigen::Vector3d(1, 0, 0);
   } else {
-    overlap = mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0;
     normal = Eigen::Vector3d(0, 0, -1);
     wall_velocity.z() = mould_.head_velocity_m_per_s;
-  }
-  if (overlap <= 0.0) {
-    clear_wall_contact(wall, i);
-    return {};
   }
   WallContact& contact = walls_[wall][i];
   wall_has_history_[wall][i] = 1;
@@ -268,7 +266,13 @@ void DemSystem::compute_forces(double dt_s) {
         force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
     }
     for (int wall = 0; wall < wall_count; ++wall) {
-      const WallTouch touch = wall_contact(i, wall, dt_s, force);
+      const double overlap = wall_overlap(i, wall);
+      if (overlap <= 0.0) {
+        clear_wall_contact(wall, i);
+        wall_normal_force_[wall][i] = 0.0;
+        continue;
+      }
+      const WallTouch touch = wall_contact(i, wall, overlap, dt_s, force);
       any_break |= touch.breaks;
       wall_normal_force_[wall][i] = touch.normal_force_N;
     }

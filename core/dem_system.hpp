@@ -157,7 +157,11 @@ class DemSystem {
   void compute_forces(double dt_s);
   void apply_fractures();
   void refresh_laws_of(std::uint32_t particle);
-  WallTouch wall_contact(std::uint32_t i, int wall, double dt_s, Eigen::Vector3d& force_sum);
+  // The overlap of particle i with a wall, or a negative number when it is clear of it: the cheap
+  // test of every particle and wall each step, inlined in the particle loop so that the common
+  // case (no contact) costs no call; wall_contact then does the contact's work.
+  double wall_overlap(std::uint32_t i, int wall) const;
+  WallTouch wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum);
   void clear_wall_contact(int wall, std::uint32_t i);
 
   Particles particles_;
