@@ -91,7 +91,12 @@ MpiSession::~MpiSession() {
 }
 
 MpiRunFarm::MpiRunFarm(const MpiSession& session, Settings settings) : settings_(std::move(settings)) {
-  for (int r = 1; r < session.size(); ++r) workers_.push_back({r, "", 0, 1, false, false, std::chrono::steady_clock::now()});
+  for (int r = 1; r < session.size(); ++r) {
+    Worker w;
+    w.rank = r;
+    w.last_heard = std::chrono::steady_clock::now();
+    workers_.push_back(w);
+  }
   struct sigaction action = {};
   action.sa_handler = note_stop_signal;
   sigemptyset(&action.sa_mask);
@@ -101,6 +106,7 @@ MpiRunFarm::MpiRunFarm(const MpiSession& session, Settings settings) : settings_
 
 MpiRunFarm::~MpiRunFarm() {
   if (stopped()) return;  // the job is going down; the workers are stopped by mpirun
+  drain_busy_workers();
   const bool finalize = !lost_a_worker();
   for (const Worker& w : workers_)
     if (!w.lost) send_message({{"finalize", finalize}}, w.rank, Tag::stop);
@@ -147,8 +153,32 @@ void MpiRunFarm::receive_hellos() {
   }
 }
 
+void MpiRunFarm::drain_busy_workers() {
+  for (;;) {
+    bool owed = false;
+    for (Worker& w : workers_) {
+      if (!w.busy || w.lost) continue;
+      if (w.heartbeats && seconds_since(w.last_heard) > settings_.lost_after_s) give_up(w, "sent nothing while its last run was owed");
+      else owed = true;
+    }
+    if (!owed) return;
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) {
+      std::this_thread::sleep_for(poll_pause);
+      continue;
+    }
+    receive_bytes(status);  // the run's row was recorded as lost when the study stopped
+    Worker& w = workers_.at(static_cast<std::size_t>(status.MPI_SOURCE - 1));
+    w.last_heard = std::chrono::steady_clock::now();
+    if (status.MPI_TAG == Tag::result) w.busy = false;
+  }
+}
+
 void MpiRunFarm::give_up(Worker& w, const std::string& why) {
   w.lost = true;
+  w.busy = false;
   if (settings_.say) settings_.say("MPI: worker rank " + std::to_string(w.rank) + " (pid " + std::to_string(w.pid) + " on " + w.host + ") " + why);
 }
 
@@ -175,90 +205,100 @@ std::vector<RecordedRun> MpiRunFarm::simulate(RunDatabase& db, const std::vector
     return ids;
   };
 
-  while ((!queue.empty() && !first_error) || !in_flight.empty()) {
-    if (stopped()) {
-      const std::size_t n = in_flight.size();
-      const std::string ids = lose_in_flight("the MPI job was stopped (signal " + std::to_string(int(stop_signal)) + ")");
-      throw std::runtime_error("MPI: the job was stopped (signal " + std::to_string(int(stop_signal)) + ": a rank died, or mpirun was interrupted); " +
-                               std::to_string(n) + " runs in flight recorded as lost" + (n ? " (run " + ids + ")" : std::string()) +
-                               "; every finished run is recorded, and the same command resumes the study");
-    }
-    // Hand out: every live idle worker gets the next run.
-    for (Worker& w : workers_) {
-      if (queue.empty() || first_error) break;
-      if (w.lost || in_flight.count(w.rank)) continue;
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::size_t j = queue.front();
-      queue.pop_front();
-      RunOptions o = tasks[j].options;
-      if (o.threads <= 0) o.threads = w.threads;
-      o.validate();
-      const std::string key = simulation_key(*tasks[j].experiment, *tasks[j].parameters, o);
-      const std::int64_t id = db.begin_run(*tasks[j].experiment, *tasks[j].parameters, o, key, o.threads, RunProcess{w.host, w.pid});
-      nlohmann::json message = {{"run_id", id}, {"request", simulation_request_json(*tasks[j].experiment, *tasks[j].parameters, o)}};
-      if (!send_message(message, w.rank, Tag::task)) {
-        db.fail_run(id, "lost: worker rank " + std::to_string(w.rank) + " could not be reached");
-        give_up(w, "could not be reached; its run goes to another rank");
-        queue.push_front(j);
+  try {
+    while ((!queue.empty() && !first_error) || !in_flight.empty()) {
+      if (stopped()) {
+        const std::size_t n = in_flight.size();
+        const std::string ids = lose_in_flight("the MPI job was stopped (signal " + std::to_string(int(stop_signal)) + ")");
+        in_flight.clear();
+        throw std::runtime_error("MPI: the job was stopped (signal " + std::to_string(int(stop_signal)) + ": a rank died, or mpirun was interrupted); " +
+                                 std::to_string(n) + " runs in flight recorded as lost" + (n ? " (run " + ids + ")" : std::string()) +
+                                 "; every finished run is recorded, and the same command resumes the study");
+      }
+      // Hand out: every live idle worker gets the next run.
+      for (Worker& w : workers_) {
+        if (queue.empty() || first_error) break;
+        if (w.lost || in_flight.count(w.rank)) continue;
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::size_t j = queue.front();
+        queue.pop_front();
+        RunOptions o = tasks[j].options;
+        if (o.threads <= 0) o.threads = w.threads;
+        o.validate();
+        const std::string key = simulation_key(*tasks[j].experiment, *tasks[j].parameters, o);
+        const std::int64_t id = db.begin_run(*tasks[j].experiment, *tasks[j].parameters, o, key, o.threads, RunProcess{w.host, w.pid});
+        nlohmann::json message = {{"run_id", id}, {"request", simulation_request_json(*tasks[j].experiment, *tasks[j].parameters, o)}};
+        if (!send_message(message, w.rank, Tag::task)) {
+          db.fail_run(id, "lost: worker rank " + std::to_string(w.rank) + " could not be reached");
+          give_up(w, "could not be reached; its run goes to another rank");
+          queue.push_front(j);
+          continue;
+        }
+        in_flight[w.rank] = {j, id, o, std::chrono::steady_clock::now()};
+        w.busy = true;
+        w.last_heard = std::chrono::steady_clock::now();
+        rank0_s_ += seconds_since(t0);
+      }
+      bool any_live = false;
+      for (const Worker& w : workers_) any_live = any_live || !w.lost;
+      if (!any_live)
+        throw std::runtime_error("MPI: every worker rank is lost; every finished run is recorded, and the same command resumes the study");
+
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) {
+        for (Worker& w : workers_) {
+          const auto busy = in_flight.find(w.rank);
+          if (w.lost || !w.heartbeats || busy == in_flight.end() || seconds_since(w.last_heard) <= settings_.lost_after_s) continue;
+          const std::string silence = "sent nothing for " + number_text(seconds_since(w.last_heard), 3) + " s";
+          db.fail_run(busy->second.run_id, "lost: worker rank " + std::to_string(w.rank) + " (pid " + std::to_string(w.pid) + " on " + w.host +
+                                               ") " + silence + "; the run was handed to another rank");
+          give_up(w, silence + "; its run " + std::to_string(busy->second.run_id) + " is recorded as lost and handed to another rank");
+          queue.push_front(busy->second.task);
+          in_flight.erase(busy);
+        }
+        std::this_thread::sleep_for(poll_pause);
         continue;
       }
-      in_flight[w.rank] = {j, id, o, std::chrono::steady_clock::now()};
+      const std::vector<std::uint8_t> bytes = receive_bytes(status);
+      Worker& w = workers_.at(static_cast<std::size_t>(status.MPI_SOURCE - 1));
+      if (w.lost) continue;  // a worker given up stays given up; its run was handed out again
       w.last_heard = std::chrono::steady_clock::now();
+      if (status.MPI_TAG != Tag::result) continue;  // a heartbeat
+      const auto found = in_flight.find(w.rank);
+      if (found == in_flight.end()) continue;
+      const InFlight f = found->second;
+      in_flight.erase(found);
+      w.busy = false;
+      const auto t0 = std::chrono::steady_clock::now();
+      try {
+        const nlohmann::json j = from_message(bytes);
+        if (j.at("run_id").get<std::int64_t>() != f.run_id)
+          throw std::runtime_error("MPI: worker rank " + std::to_string(w.rank) + " answered for run " + std::to_string(j.at("run_id").get<std::int64_t>()) +
+                                   ", not run " + std::to_string(f.run_id));
+        const double worker_s = j.at("elapsed_s").get<double>();
+        worker_s_ += worker_s;
+        transfer_s_ += std::max(0.0, seconds_since(f.sent) - worker_s);
+        ++runs_;
+        if (!j.at("ok").get<bool>()) {
+          const std::string error = j.at("error").get<std::string>();
+          db.fail_run(f.run_id, error);
+          throw std::runtime_error(error);
+        }
+        RecordedRun r = record_simulated(db, f.run_id, run_result_from_json(j.at("result")), f.options);
+        if (landed) landed(f.task, r);
+        out[f.task] = std::move(r);
+      } catch (...) {
+        if (!first_error) first_error = std::current_exception();
+      }
       rank0_s_ += seconds_since(t0);
     }
-    bool any_live = false;
-    for (const Worker& w : workers_) any_live = any_live || !w.lost;
-    if (!any_live)
-      throw std::runtime_error("MPI: every worker rank is lost; every finished run is recorded, and the same command resumes the study");
-
-    int flag = 0;
-    MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-    if (!flag) {
-      for (Worker& w : workers_) {
-        const auto busy = in_flight.find(w.rank);
-        if (w.lost || !w.heartbeats || busy == in_flight.end() || seconds_since(w.last_heard) <= settings_.lost_after_s) continue;
-        const std::string silence = "sent nothing for " + number_text(seconds_since(w.last_heard), 3) + " s";
-        db.fail_run(busy->second.run_id, "lost: worker rank " + std::to_string(w.rank) + " (pid " + std::to_string(w.pid) + " on " + w.host +
-                                             ") " + silence + "; the run was handed to another rank");
-        give_up(w, silence + "; its run " + std::to_string(busy->second.run_id) + " is recorded as lost and handed to another rank");
-        queue.push_front(busy->second.task);
-        in_flight.erase(busy);
-      }
-      std::this_thread::sleep_for(poll_pause);
-      continue;
-    }
-    const std::vector<std::uint8_t> bytes = receive_bytes(status);
-    Worker& w = workers_.at(static_cast<std::size_t>(status.MPI_SOURCE - 1));
-    if (w.lost) continue;  // a worker given up stays given up; its run was handed out again
-    w.last_heard = std::chrono::steady_clock::now();
-    if (status.MPI_TAG != Tag::result) continue;  // a heartbeat
-    const auto found = in_flight.find(w.rank);
-    if (found == in_flight.end()) continue;
-    const InFlight f = found->second;
-    in_flight.erase(found);
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      const nlohmann::json j = from_message(bytes);
-      if (j.at("run_id").get<std::int64_t>() != f.run_id)
-        throw std::runtime_error("MPI: worker rank " + std::to_string(w.rank) + " answered for run " + std::to_string(j.at("run_id").get<std::int64_t>()) +
-                                 ", not run " + std::to_string(f.run_id));
-      const double worker_s = j.at("elapsed_s").get<double>();
-      worker_s_ += worker_s;
-      transfer_s_ += std::max(0.0, seconds_since(f.sent) - worker_s);
-      ++runs_;
-      if (!j.at("ok").get<bool>()) {
-        const std::string error = j.at("error").get<std::string>();
-        db.fail_run(f.run_id, error);
-        throw std::runtime_error(error);
-      }
-      RecordedRun r = record_simulated(db, f.run_id, run_result_from_json(j.at("result")), f.options);
-      if (landed) landed(f.task, r);
-      out[f.task] = std::move(r);
-    } catch (...) {
-      if (!first_error) first_error = std::current_exception();
-    }
-    rank0_s_ += seconds_since(t0);
+  } catch (const std::exception& error) {
+    // Rank 0 could not go on (its database, a bad option): the runs out are lost, not left running;
+    // their results are drained before the workers are stopped.
+    lose_in_flight(std::string("the study stopped on rank 0 (") + error.what() + ")");
+    throw;
   }
   if (first_error) std::rethrow_exception(first_error);
   return out;

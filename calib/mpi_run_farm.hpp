@@ -76,10 +76,14 @@ class MpiRunFarm final : public RunFarm {
     std::int64_t pid = 0;
     int threads = 1;
     bool heartbeats = false, lost = false;
+    bool busy = false;  // a run handed out and not landed, across calls: drained before the stop
     std::chrono::steady_clock::time_point last_heard;
   };
   void receive_hellos();
   void give_up(Worker& worker, const std::string& why);
+  // Waits for the results still owed (a study that stopped on an error leaves runs out), so that
+  // no worker blocks sending one to a rank 0 that has stopped listening.
+  void drain_busy_workers();
 
   Settings settings_;
   std::vector<Worker> workers_;  // index = rank - 1
