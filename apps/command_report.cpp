@@ -154,7 +154,7 @@ void run(const ReportOptions& o) {
 
 }  // namespace
 
-void add_report_command(CLI::App& app) {
+void add_report_command(CLI::App& app, RunFarm* farm) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* report = app.add_subcommand("report", "Reports made from simulations");
   report->require_subcommand(1);
@@ -166,7 +166,7 @@ void add_report_command(CLI::App& app) {
   sims->add_option("--strength-seed", o->run.strength_seed)->capture_default_str();
   sims->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   sims->callback([o] { run(*o); });
-  add_reproduction_report(*report);
+  add_reproduction_report(*report, farm);
 }
 
 }  // namespace ugm::apps

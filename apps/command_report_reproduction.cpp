@@ -53,7 +53,7 @@ struct ReproductionOptions {
 
 std::string verdict(bool holds) { return holds ? "yes" : "no"; }
 
-void run(const ReproductionOptions& o) {
+void run(const ReproductionOptions& o, RunFarm* farm) {
   if (o.seeds < 1 || o.gradation_seeds < 1) throw std::invalid_argument("--seeds and --gradation-seeds must be at least 1");
   if (o.sensitivity_seeds < 2) throw std::invalid_argument("--sensitivity-seeds " + std::to_string(o.sensitivity_seeds) + ": at least 2 expected");
   if (!(o.sensitivity_step > 0.0 && o.sensitivity_step < 1.0))
@@ -84,6 +84,7 @@ void run(const ReproductionOptions& o) {
   if (fitted == experiments.end())
     throw std::invalid_argument(o.params + ": fitted on '" + fitted_id + "', which is not among the report's experiments (--experiment)");
   const std::filesystem::path db_path = default_run_database_path(o.db);
+  const RunPlace place{db_path, farm};
   auto say = [&](const std::string& line) {
     if (!o.quiet) std::cerr << line << "\n";
   };
@@ -98,7 +99,7 @@ void run(const ReproductionOptions& o) {
     spec.run.cache_dir = o.cache;
     ExperimentFindings x;
     x.experiment = &e;
-    x.validation = validate_experiment(db_path, e, parameters, ParameterUncertainty{}, spec, say);
+    x.validation = validate_experiment(place, e, parameters, ParameterUncertainty{}, spec, say);
     simulated += x.validation.simulated, reused += x.validation.reused;
     std::vector<double> drops, exponents, inertial;
     for (const RunResult& r : x.validation.runs) {
@@ -118,12 +119,12 @@ void run(const ReproductionOptions& o) {
   seeds.seeds = o.sensitivity_seeds;
   seeds.run.cache_dir = o.cache;
   seeds.parallel_seeds = o.parallel;
-  const SensitivityStudy sensitivity = parameter_sensitivity(db_path, *fitted, parameters, {"E_GPa", "sigma_w_MPa", "cw"}, o.sensitivity_step,
+  const SensitivityStudy sensitivity = parameter_sensitivity(place, *fitted, parameters, {"E_GPa", "sigma_w_MPa", "cw"}, o.sensitivity_step,
                                                              std::min(5.0, 0.5 * fitted->pmax_kN), seeds);
   simulated += sensitivity.simulated, reused += sensitivity.reused;
 
   say(fitted_id + ": seed scatter of Bg against m");
-  const ScatterStudy scatter = seed_scatter_study(db_path, *fitted, parameters, scatter_spec, say);
+  const ScatterStudy scatter = seed_scatter_study(place, *fitted, parameters, scatter_spec, say);
   simulated += scatter.simulated, reused += scatter.reused;
 
   double paper_rate_inertial = NAN, paper_rate_max_inertial = NAN;
@@ -132,7 +133,7 @@ void run(const ReproductionOptions& o) {
     RunOptions at_rate;
     at_rate.cache_dir = o.cache;
     at_rate.speed_mm_per_s = fitted->rate_mm_per_s;
-    const SeedRuns r = simulate_seed_pairs(db_path, *fitted, parameters, {{1, 1}}, at_rate, o.parallel, say);
+    const SeedRuns r = simulate_seed_pairs(place, *fitted, parameters, {{1, 1}}, at_rate, o.parallel, say);
     simulated += r.simulated, reused += r.reused;
     paper_rate_inertial = inertial_number_at_first_fracture(r.runs.front());
     paper_rate_max_inertial = r.runs.front().compression.max_inertial_number;
@@ -434,7 +435,7 @@ void run(const ReproductionOptions& o) {
 
 }  // namespace
 
-void add_reproduction_report(CLI::App& report) {
+void add_reproduction_report(CLI::App& report, RunFarm* farm) {
   auto o = std::make_shared<ReproductionOptions>();
   CLI::App* c = report.add_subcommand("reproduction", "Put each finding of the paper (MODEL.md §10) beside the toolkit's measurement: results/paper-reproduction.md");
   c->add_option("--params", o->params, "fit result file whose parameters are used")->capture_default_str();
@@ -453,7 +454,7 @@ void add_reproduction_report(CLI::App& report) {
   c->add_option("--out", o->out, "report folder")->capture_default_str();
   c->add_option("--name", o->name, "file stem of the report, its JSON and figures")->capture_default_str();
   c->add_flag("--quiet", o->quiet, "no progress on stderr");
-  c->callback([o] { run(*o); });
+  c->callback([o, farm] { run(*o, farm); });
 }
 
 }  // namespace ugm::apps

@@ -13,8 +13,8 @@ namespace ugm::apps {
 void add_gradation_command(CLI::App& app);
 void add_laws_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
-void add_report_command(CLI::App& app);
-void add_reproduction_report(CLI::App& report);  // `report reproduction`, under `report`
+void add_report_command(CLI::App& app, RunFarm* farm = nullptr);
+void add_reproduction_report(CLI::App& report, RunFarm* farm = nullptr);  // `report reproduction`, under `report`
 void add_synth_command(CLI::App& app);
 void add_experiments_command(CLI::App& app);
 void add_runs_command(CLI::App& app);

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   ugm::apps::add_laws_command(app);
   ugm::apps::add_simulate_command(app);
   ugm::apps::add_prepare_command(app);
-  ugm::apps::add_report_command(app);
+  ugm::apps::add_report_command(app, farm.get());
   ugm::apps::add_experiments_command(app);
   ugm::apps::add_synth_command(app);
   ugm::apps::add_runs_command(app);
