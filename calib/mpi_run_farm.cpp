@@ -6,7 +6,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <exception>
@@ -305,9 +304,7 @@ std::vector<RecordedRun> MpiRunFarm::simulate(RunDatabase& db, const std::vector
 }
 
 int serve_runs(MpiSession& session) {
-  char host[256] = {};
-  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
-  send_message({{"host", std::string(host)}, {"pid", static_cast<std::int64_t>(getpid())}, {"threads", session.worker_threads()},
+  send_message({{"host", this_host()}, {"pid", static_cast<std::int64_t>(getpid())}, {"threads", session.worker_threads()},
                 {"heartbeats", session.heartbeats()}},
                0, Tag::hello);
   std::atomic<bool> done{false};
