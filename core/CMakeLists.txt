@@ -4,6 +4,7 @@ add_library(ugm_core
   contact_pair.cpp
   normal_law.cpp
   tangential_law.cpp
+  hertz_mindlin_law.cpp
   stiffness_bound.cpp
   weibull_failure.cpp
   parameter_declaration.cpp

@@ -26,4 +26,12 @@ double effective_modulus_against_wall(const ElasticSolid& particle) {
   return 1.0 / compliance(particle);
 }
 
+double effective_shear_modulus(const ElasticSolid& a, const ElasticSolid& b) {
+  auto shear_compliance = [](const ElasticSolid& s) {
+    if (!(s.youngs_modulus_Pa > 0.0)) throw std::invalid_argument("effective_shear_modulus: Young's modulus must be positive");
+    return 2.0 * (2.0 - s.poisson_ratio) * (1.0 + s.poisson_ratio) / s.youngs_modulus_Pa;
+  };
+  return 1.0 / (shear_compliance(a) + shear_compliance(b));
+}
+
 }  // namespace ugm

@@ -26,4 +26,8 @@ double effective_modulus(const ElasticSolid& a, const ElasticSolid& b);
 // Against a rigid wall E_eff = E/(1-v^2).
 double effective_modulus_against_wall(const ElasticSolid& particle);
 
+// G* = (2(2-v1)(1+v1)/E1 + 2(2-v2)(1+v2)/E2)^-1: the shear modulus of the Hertz-Mindlin law
+// (hertz_mindlin_law.hpp), as LIGGGHTS and LAMMPS define it. A rigid body adds nothing.
+double effective_shear_modulus(const ElasticSolid& a, const ElasticSolid& b);
+
 }  // namespace ugm

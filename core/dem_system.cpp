@@ -31,6 +31,7 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
   if (!wall_has_history_[wall][i]) return;
   walls_[wall][i] = WallContact{};
+  if (hertz_mindlin()) hertz_wall_shear_[wall][i].setZero();
   wall_has_history_[wall][i] = 0;
 }
 
@@ -48,7 +49,36 @@ DemSystem::DemSystem(Particles particles, const MaterialParameters& material, co
   for (auto& flags : wall_has_history_) flags.assign(n, 0);
   wall_radius_factor_.assign(n, 0.0);
   for (std::uint32_t i = 0; i < n; ++i) wall_laws_.push_back(wall_law(i));
+  if (hertz_mindlin()) {
+    restitution_beta(material_.restitution);  // throws on an e outside (0, 1] before any step
+    for (auto& shears : hertz_wall_shear_) shears.assign(n, Eigen::Vector3d::Zero());
+  }
+  refresh_hertz_laws();
   rebuild_neighbours();
+}
+
+HertzMindlinLaw DemSystem::hertz_pair_law(std::uint32_t i, std::uint32_t j) const {
+  const ElasticSolid a{law_scale_ * particles_.youngs_modulus[i], material_.poisson_ratio};
+  const ElasticSolid b{law_scale_ * particles_.youngs_modulus[j], material_.poisson_ratio};
+  const double mi = particles_.mass[i], mj = particles_.mass[j];
+  return HertzMindlinLaw(effective_radius(particles_.radius[i], particles_.radius[j]), effective_modulus(a, b),
+                         effective_shear_modulus(a, b), mi * mj / (mi + mj), material_.restitution, material_.friction);
+}
+
+HertzMindlinLaw DemSystem::hertz_wall_law(std::uint32_t i) const {
+  const ElasticSolid particle{law_scale_ * particles_.youngs_modulus[i], material_.poisson_ratio};
+  const ElasticSolid wall{law_scale_ * material_.walls.youngs_modulus_Pa, material_.walls.poisson_ratio};
+  return HertzMindlinLaw(effective_radius_against_wall(particles_.radius[i]), effective_modulus(particle, wall),
+                         effective_shear_modulus(particle, wall), particles_.mass[i], material_.restitution,
+                         material_.wall_friction);
+}
+
+// The Hertz-Mindlin laws follow the moduli, the law scale and the friction; their shears are kept.
+void DemSystem::refresh_hertz_laws() {
+  if (!hertz_mindlin()) return;
+  hertz_wall_laws_.clear();
+  for (std::uint32_t i = 0; i < particles_.size(); ++i) hertz_wall_laws_.push_back(hertz_wall_law(i));
+  for (std::size_t k = 0; k < hertz_pairs_.size(); ++k) hertz_pairs_[k].law = hertz_pair_law(pair_i_[k], pair_j_[k]);
 }
 
 NormalLaw DemSystem::pair_law(std::uint32_t i, std::uint32_t j) const {
@@ -88,6 +118,7 @@ void DemSystem::set_law_scale(double scale) {
   law_scale_ = scale;
   for (std::size_t k = 0; k < pairs_.size(); ++k) pairs_[k].law = pair_law(pair_i_[k], pair_j_[k]);
   for (std::uint32_t i = 0; i < particles_.size(); ++i) wall_laws_[i] = wall_law(i);
+  refresh_hertz_laws();
   forget_contact_histories();
 }
 
@@ -100,6 +131,8 @@ void DemSystem::forget_contact_histories() {
   for (auto& wall : walls_)
     for (auto& contact : wall) contact = WallContact{};
   for (auto& flags : wall_has_history_) std::fill(flags.begin(), flags.end(), 0);
+  for (auto& pair : hertz_pairs_) pair.shear_m.setZero();
+  for (auto& shears : hertz_wall_shear_) std::fill(shears.begin(), shears.end(), Eigen::Vector3d::Zero());
 }
 
 void DemSystem::set_friction(double particle_friction, double wall_friction) {
@@ -107,6 +140,7 @@ void DemSystem::set_friction(double particle_friction, double wall_friction) {
   material_.wall_friction = wall_friction;
   tangential_ = TangentialLaw(material_.poisson_ratio, particle_friction);
   wall_tangential_ = TangentialLaw(material_.poisson_ratio, wall_friction);
+  refresh_hertz_laws();
 }
 
 void DemSystem::set_skin(double skin_m) {
@@ -120,6 +154,7 @@ void DemSystem::rebuild_neighbours() {
   if (candidates.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::length_error("DemSystem: " + std::to_string(candidates.size()) + " candidate pairs, more than the incidence index holds");
   std::vector<PairContact> rebuilt;
+  std::vector<HertzPair> rebuilt_hertz;
   std::vector<std::uint32_t> rebuilt_i, rebuilt_j;
   std::vector<std::uint8_t> rebuilt_flags;
   rebuilt.reserve(candidates.size());
@@ -131,15 +166,18 @@ void DemSystem::rebuild_neighbours() {
     if (old < pairs_.size() && pair_i_[old] == c.i && pair_j_[old] == c.j) {
       rebuilt.push_back(pairs_[old]);
       rebuilt_flags.push_back(pair_flags_[old]);
+      if (hertz_mindlin()) rebuilt_hertz.push_back(hertz_pairs_[old]);
     } else {
       NormalLaw law = pair_law(c.i, c.j);
       const double radius_factor = failure_ ? failure_->radius_factor(law.effective_radius_m()) : 0.0;
       rebuilt.push_back(PairContact{law, radius_factor});
       rebuilt_flags.push_back(0);
+      if (hertz_mindlin()) rebuilt_hertz.push_back(HertzPair{hertz_pair_law(c.i, c.j)});
     }
     rebuilt_i.push_back(c.i), rebuilt_j.push_back(c.j);
   }
   pairs_ = std::move(rebuilt);
+  hertz_pairs_ = std::move(rebuilt_hertz);
   pair_i_ = std::move(rebuilt_i), pair_j_ = std::move(rebuilt_j), pair_flags_ = std::move(rebuilt_flags);
   pair_force_on_i_.assign(pairs_.size(), Eigen::Vector3d::Zero());
 
@@ -188,6 +226,18 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
   }
   WallContact& contact = walls_[wall][i];
   wall_has_history_[wall][i] = 1;
+  if (hertz_mindlin()) {
+    const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
+    Eigen::Vector3d& shear = hertz_wall_shear_[wall][i];
+    const HertzMindlinResponse h = hertz_wall_laws_[i].evaluate(overlap, normal, relative_velocity, dt_s, shear);
+    shear = h.shear_m;
+    contact.max_overlap_m = std::max(contact.max_overlap_m, overlap);
+    contact.normal_force_N = h.normal_force_N;
+    contact.breaks = p.may_fracture[i] && failure_ &&
+                     reaches_critical_force(h.normal_force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
+    force_sum += h.normal_force_N * normal + h.tangential_force_N;
+    return {h.normal_force_N, contact.breaks};
+  }
   const NormalLaw& law = wall_laws_[i];
   const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m});
   contact.max_overlap_m = n.history.max_overlap_m;
@@ -208,6 +258,7 @@ void DemSystem::compute_forces(double dt_s) {
   Particles& p = particles_;
   const std::size_t n = p.size();
   const long pair_count = static_cast<long>(pairs_.size());
+  const bool hertz = hertz_mindlin();
 
   int any_break = 0;
 #pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(pair_count)) reduction(| : any_break)
@@ -226,6 +277,7 @@ void DemSystem::compute_forces(double dt_s) {
         c.tangential_stiffness = 0.0;
         c.normal_force_N = 0.0;
         pair_force_on_i_[pk].setZero();
+        if (hertz) hertz_pairs_[pk].shear_m.setZero();
         pair_flags_[pk] = 0;
       }
       continue;
@@ -233,20 +285,30 @@ void DemSystem::compute_forces(double dt_s) {
     PairContact& c = pairs_[pk];
     const double distance = std::sqrt(distance_sq);
     const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
-    const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
-    c.max_overlap_m = nr.history.max_overlap_m;
-    c.normal_force_N = nr.force_N;
     const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
-    const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
-                                                               relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
-    c.tangential_N = tr.history.force_N;
-    c.tangential_stiffness = tr.history.stiffness_N_per_m;
-    pair_force_on_i_[pk] = nr.force_N * normal + c.tangential_N;
+    if (hertz) {
+      HertzPair& h = hertz_pairs_[pk];
+      const HertzMindlinResponse hr = h.law.evaluate(reach - distance, normal, relative_velocity, dt_s, h.shear_m);
+      h.shear_m = hr.shear_m;
+      c.max_overlap_m = std::max(c.max_overlap_m, reach - distance);
+      c.normal_force_N = hr.normal_force_N;
+      pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
+    } else {
+      const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
+      c.max_overlap_m = nr.history.max_overlap_m;
+      c.normal_force_N = nr.force_N;
+      const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
+                                                                 relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
+      c.tangential_N = tr.history.force_N;
+      c.tangential_stiffness = tr.history.stiffness_N_per_m;
+      pair_force_on_i_[pk] = nr.force_N * normal + c.tangential_N;
+    }
     std::uint8_t flags = pair_has_history;
     if (failure_) {
       // F_C of each particle at this contact's R0 (eq. 15).
-      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(nr.force_N, p.strength_factor[i], c.radius_factor, law_scale_);
-      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(nr.force_N, p.strength_factor[j], c.radius_factor, law_scale_);
+      const double force = c.normal_force_N;
+      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(force, p.strength_factor[i], c.radius_factor, law_scale_);
+      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(force, p.strength_factor[j], c.radius_factor, law_scale_);
       flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
       any_break |= breaks_i | breaks_j;
     }
@@ -295,8 +357,10 @@ void DemSystem::refresh_laws_of(std::uint32_t particle) {
   for (std::uint32_t k = incidence_start_[particle]; k < incidence_start_[particle + 1]; ++k) {
     const std::size_t pk = static_cast<std::size_t>(std::abs(incidence_[k]) - 1);
     pairs_[pk].law = pair_law(pair_i_[pk], pair_j_[pk]);
+    if (hertz_mindlin()) hertz_pairs_[pk].law = hertz_pair_law(pair_i_[pk], pair_j_[pk]);
   }
   wall_laws_[particle] = wall_law(particle);
+  if (hertz_mindlin()) hertz_wall_laws_[particle] = hertz_wall_law(particle);
 }
 
 void DemSystem::apply_fractures() {
@@ -353,7 +417,9 @@ void DemSystem::step(double dt_s) {
   const bool tuning = adaptive_threads_ && thread_tuner_.team() > 1;
   const auto started = tuning ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   step_threads_ = tuning ? thread_tuner_.threads_for_next_step() : thread_tuner_.team();
-  compute_forces(dt_s);
+  const bool velocities_are_current = velocities_are_current_;
+  velocities_are_current_ = false;
+  compute_forces(velocities_are_current ? 0.0 : dt_s);  // the springs' increment: v dt, none from current velocities
   apply_fractures();
   Particles& p = particles_;
   const double zeta = material_.local_damping;
@@ -361,14 +427,15 @@ void DemSystem::step(double dt_s) {
   double max_drift_sq = 0.0;
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
+  const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
 #pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(n)) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const double inverse_mass = 1.0 / p.mass[i];
     // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
-    p.vx[i] += dt_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
-    p.vy[i] += dt_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
-    p.vz[i] += dt_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
+    p.vx[i] += kick_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
+    p.vy[i] += kick_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
+    p.vz[i] += kick_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
     if (kept != 1.0) p.vx[i] *= kept, p.vy[i] *= kept, p.vz[i] *= kept;
     p.x[i] += dt_s * p.vx[i];
     p.y[i] += dt_s * p.vy[i];
@@ -415,6 +482,10 @@ double DemSystem::elastic_energy_J() const {
     const std::uint32_t i = pair_i_[k], j = pair_j_[k];
     const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
     const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (hertz_mindlin()) {
+      e += hertz_pairs_[k].law.elastic_energy_J(overlap, hertz_pairs_[k].shear_m);
+      continue;
+    }
     e += c.law.elastic_energy_J(overlap, NormalHistory{c.max_overlap_m});
     e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
   }
@@ -424,6 +495,10 @@ double DemSystem::elastic_energy_J() const {
                                          mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0};
     for (int wall = 0; wall < wall_count; ++wall) {
       const WallContact& c = walls_[wall][i];
+      if (hertz_mindlin()) {
+        e += hertz_wall_laws_[i].elastic_energy_J(overlaps[wall], hertz_wall_shear_[wall][i]);
+        continue;
+      }
       e += wall_laws_[i].elastic_energy_J(overlaps[wall], NormalHistory{c.max_overlap_m});
       e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
     }

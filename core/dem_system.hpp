@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "core/cell_grid.hpp"
+#include "core/contact_pair.hpp"
+#include "core/hertz_mindlin_law.hpp"
 #include "core/mould.hpp"
 #include "core/normal_law.hpp"
 #include "core/particles.hpp"
@@ -28,6 +30,13 @@
 
 namespace ugm {
 
+// The contact law the engine runs. `paper` is MODEL.md's (§3-4) against rigid walls, the one every
+// study uses. `hertz_mindlin` is the peers' law (hertz_mindlin_law.hpp), here to check the engine
+// against LIGGGHTS on one packing: it reads `restitution` and `walls` below, fracture and weakening
+// act on its normal force as on the paper's, and local damping stays the engine's (the peers have
+// none: set local_damping to 0 to match them).
+enum class ContactModel { paper, hertz_mindlin };
+
 struct MaterialParameters {
   double poisson_ratio = 0.15;
   double friction = 0.7;           // mu, particle-particle
@@ -35,6 +44,9 @@ struct MaterialParameters {
   double local_damping = 0.1;      // zeta during loading (MODEL.md §2)
   double gravity_m_per_s2 = 9.81;
   NormalLawConstants normal_constants{};
+  ContactModel contact_model = ContactModel::paper;
+  double restitution = 0.5;                             // hertz_mindlin: e, at every contact
+  ElasticSolid walls{rigid_wall_modulus_Pa, 0.3};       // hertz_mindlin: the walls' elasticity
 };
 
 struct FractureEvent {
@@ -89,6 +101,11 @@ class DemSystem {
   void set_skin(double skin_m);
 
   void step(double dt_s);
+  // Takes the velocities as those at the present positions, as velocity Verlet does (LIGGGHTS's and
+  // LAMMPS's `fix nve`), where the leapfrog takes them as half a step back: the next step moves no
+  // tangential spring (nothing has moved yet) and kicks by half a step. Later steps of the two
+  // schemes are the same, so a run set up so follows theirs step for step (bench/hertz_crosscheck.cpp).
+  void start_from_current_velocities() { velocities_are_current_ = true; }
 
   // The OpenMP threads of a step: a team of `threads` (the default: OpenMP's, at construction), and
   // with `adaptive` one thread alone for as long as it measures faster (a busy machine, thread_tuner.hpp).
@@ -153,6 +170,10 @@ class DemSystem {
   long chunk_of(long count) const { return std::max(64L, count / (8L * step_threads_)); }
   NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
   NormalLaw wall_law(std::uint32_t i) const;
+  bool hertz_mindlin() const { return material_.contact_model == ContactModel::hertz_mindlin; }
+  HertzMindlinLaw hertz_pair_law(std::uint32_t i, std::uint32_t j) const;
+  HertzMindlinLaw hertz_wall_law(std::uint32_t i) const;
+  void refresh_hertz_laws();
   void rebuild_neighbours();
   void compute_forces(double dt_s);
   void apply_fractures();
@@ -170,6 +191,7 @@ class DemSystem {
   bool adaptive_threads_ = true;
   int step_threads_ = 1;  // the threads of the step in progress
   double settling_drag_per_s_ = 0.0;
+  bool velocities_are_current_ = false;
   Mould mould_;
   double skin_m_;
   double law_scale_ = 1.0;
@@ -198,6 +220,16 @@ class DemSystem {
   // Per wall and particle: the record holds something to clear. Most particles touch no wall, and
   // this byte spares reading their record every step.
   std::array<std::vector<std::uint8_t>, wall_count> wall_has_history_;
+  // The Hertz-Mindlin model's laws and shear displacements, beside the records above (empty for the
+  // paper's law, so its records stay as small as they are): pairs aligned with pairs_, walls per
+  // particle (one law for the three walls: they are of one material).
+  struct HertzPair {
+    HertzMindlinLaw law;
+    Eigen::Vector3d shear_m = Eigen::Vector3d::Zero();
+  };
+  std::vector<HertzPair> hertz_pairs_;
+  std::vector<HertzMindlinLaw> hertz_wall_laws_;
+  std::array<std::vector<Eigen::Vector3d>, wall_count> hertz_wall_shear_;
   std::vector<double> x_at_build_, y_at_build_, z_at_build_;
 
   WallForces wall_forces_;
