@@ -31,7 +31,6 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
   if (!wall_has_history_[wall][i]) return;
   walls_[wall][i] = WallContact{};
-  if (hertz_mindlin()) hertz_wall_shear_[wall][i].setZero();
   wall_has_history_[wall][i] = 0;
 }
 
@@ -49,10 +48,7 @@ DemSystem::DemSystem(Particles particles, const MaterialParameters& material, co
   for (auto& flags : wall_has_history_) flags.assign(n, 0);
   wall_radius_factor_.assign(n, 0.0);
   for (std::uint32_t i = 0; i < n; ++i) wall_laws_.push_back(wall_law(i));
-  if (hertz_mindlin()) {
-    restitution_beta(material_.restitution);  // throws on an e outside (0, 1] before any step
-    for (auto& shears : hertz_wall_shear_) shears.assign(n, Eigen::Vector3d::Zero());
-  }
+  if (hertz_mindlin()) restitution_beta(material_.restitution);  // throws on an e outside (0, 1] before any step
   refresh_hertz_laws();
   rebuild_neighbours();
 }
@@ -132,7 +128,6 @@ void DemSystem::forget_contact_histories() {
     for (auto& contact : wall) contact = WallContact{};
   for (auto& flags : wall_has_history_) std::fill(flags.begin(), flags.end(), 0);
   for (auto& pair : hertz_pairs_) pair.shear_m.setZero();
-  for (auto& shears : hertz_wall_shear_) std::fill(shears.begin(), shears.end(), Eigen::Vector3d::Zero());
 }
 
 void DemSystem::set_friction(double particle_friction, double wall_friction) {
@@ -211,6 +206,7 @@ inline double DemSystem::wall_overlap(std::uint32_t i, int wall) const {
   return mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0;
 }
 
+template <bool hertz>
 DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum) {
   const Particles& p = particles_;
   Eigen::Vector3d normal;  // from the wall into the particle
@@ -226,11 +222,10 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
   }
   WallContact& contact = walls_[wall][i];
   wall_has_history_[wall][i] = 1;
-  if (hertz_mindlin()) {
+  if constexpr (hertz) {
     const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
-    Eigen::Vector3d& shear = hertz_wall_shear_[wall][i];
-    const HertzMindlinResponse h = hertz_wall_laws_[i].evaluate(overlap, normal, relative_velocity, dt_s, shear);
-    shear = h.shear_m;
+    const HertzMindlinResponse h = hertz_wall_laws_[i].evaluate(overlap, normal, relative_velocity, dt_s, contact.shear_m);
+    contact.shear_m = h.shear_m;
     contact.max_overlap_m = std::max(contact.max_overlap_m, overlap);
     contact.normal_force_N = h.normal_force_N;
     contact.breaks = p.may_fracture[i] && failure_ &&
@@ -254,12 +249,10 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
   return {n.force_N, contact.breaks};
 }
 
-void DemSystem::compute_forces(double dt_s) {
-  Particles& p = particles_;
-  const std::size_t n = p.size();
+template <bool hertz>
+int DemSystem::pair_forces(double dt_s) {
+  const Particles& p = particles_;
   const long pair_count = static_cast<long>(pairs_.size());
-  const bool hertz = hertz_mindlin();
-
   int any_break = 0;
 #pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(pair_count)) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
@@ -277,7 +270,7 @@ void DemSystem::compute_forces(double dt_s) {
         c.tangential_stiffness = 0.0;
         c.normal_force_N = 0.0;
         pair_force_on_i_[pk].setZero();
-        if (hertz) hertz_pairs_[pk].shear_m.setZero();
+        if constexpr (hertz) hertz_pairs_[pk].shear_m.setZero();
         pair_flags_[pk] = 0;
       }
       continue;
@@ -285,18 +278,20 @@ void DemSystem::compute_forces(double dt_s) {
     PairContact& c = pairs_[pk];
     const double distance = std::sqrt(distance_sq);
     const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
-    const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
-    if (hertz) {
+    double normal_force;
+    if constexpr (hertz) {
+      const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
       HertzPair& h = hertz_pairs_[pk];
       const HertzMindlinResponse hr = h.law.evaluate(reach - distance, normal, relative_velocity, dt_s, h.shear_m);
       h.shear_m = hr.shear_m;
       c.max_overlap_m = std::max(c.max_overlap_m, reach - distance);
-      c.normal_force_N = hr.normal_force_N;
+      c.normal_force_N = normal_force = hr.normal_force_N;
       pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
     } else {
       const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
       c.max_overlap_m = nr.history.max_overlap_m;
-      c.normal_force_N = nr.force_N;
+      c.normal_force_N = normal_force = nr.force_N;
+      const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
       const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
                                                                  relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
       c.tangential_N = tr.history.force_N;
@@ -306,14 +301,28 @@ void DemSystem::compute_forces(double dt_s) {
     std::uint8_t flags = pair_has_history;
     if (failure_) {
       // F_C of each particle at this contact's R0 (eq. 15).
-      const double force = c.normal_force_N;
-      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(force, p.strength_factor[i], c.radius_factor, law_scale_);
-      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(force, p.strength_factor[j], c.radius_factor, law_scale_);
+      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(normal_force, p.strength_factor[i], c.radius_factor, law_scale_);
+      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(normal_force, p.strength_factor[j], c.radius_factor, law_scale_);
       flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
       any_break |= breaks_i | breaks_j;
     }
     pair_flags_[pk] = flags;
   }
+  return any_break;
+}
+
+void DemSystem::compute_forces(double dt_s) {
+  if (hertz_mindlin())
+    compute_forces_of<true>(dt_s);
+  else
+    compute_forces_of<false>(dt_s);
+}
+
+template <bool hertz>
+void DemSystem::compute_forces_of(double dt_s) {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  int any_break = pair_forces<hertz>(dt_s);
 
   const double g = material_.gravity_m_per_s2;
 #pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(static_cast<long>(n))) reduction(| : any_break)
@@ -334,7 +343,7 @@ void DemSystem::compute_forces(double dt_s) {
         wall_normal_force_[wall][i] = 0.0;
         continue;
       }
-      const WallTouch touch = wall_contact(i, wall, overlap, dt_s, force);
+      const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s, force);
       any_break |= touch.breaks;
       wall_normal_force_[wall][i] = touch.normal_force_N;
     }
@@ -496,7 +505,7 @@ double DemSystem::elastic_energy_J() const {
     for (int wall = 0; wall < wall_count; ++wall) {
       const WallContact& c = walls_[wall][i];
       if (hertz_mindlin()) {
-        e += hertz_wall_laws_[i].elastic_energy_J(overlaps[wall], hertz_wall_shear_[wall][i]);
+        e += hertz_wall_laws_[i].elastic_energy_J(overlaps[wall], c.shear_m);
         continue;
       }
       e += wall_laws_[i].elastic_energy_J(overlaps[wall], NormalHistory{c.max_overlap_m});

@@ -153,6 +153,7 @@ class DemSystem {
     double tangential_stiffness = 0.0;
     double normal_force_N = 0.0;
     bool breaks = false;
+    Eigen::Vector3d shear_m = Eigen::Vector3d::Zero();  // the Hertz-Mindlin model's shear displacement
   };
   // What a wall contact gives the particle loop, so it need not read the record back.
   struct WallTouch {
@@ -176,12 +177,18 @@ class DemSystem {
   void refresh_hertz_laws();
   void rebuild_neighbours();
   void compute_forces(double dt_s);
+  // One instance per contact model, so that the paper's carries no test of the other's.
+  template <bool hertz>
+  void compute_forces_of(double dt_s);
+  template <bool hertz>
+  int pair_forces(double dt_s);  // returns whether a pair reached a critical force
   void apply_fractures();
   void refresh_laws_of(std::uint32_t particle);
   // The overlap of particle i with a wall, or a negative number when it is clear of it: the cheap
   // test of every particle and wall each step, inlined in the particle loop so that the common
   // case (no contact) costs no call; wall_contact then does the contact's work.
   double wall_overlap(std::uint32_t i, int wall) const;
+  template <bool hertz>
   WallTouch wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum);
   void clear_wall_contact(int wall, std::uint32_t i);
 
@@ -220,16 +227,15 @@ class DemSystem {
   // Per wall and particle: the record holds something to clear. Most particles touch no wall, and
   // this byte spares reading their record every step.
   std::array<std::vector<std::uint8_t>, wall_count> wall_has_history_;
-  // The Hertz-Mindlin model's laws and shear displacements, beside the records above (empty for the
-  // paper's law, so its records stay as small as they are): pairs aligned with pairs_, walls per
-  // particle (one law for the three walls: they are of one material).
+  // The Hertz-Mindlin model's laws and pair shear displacements, beside the records above (empty
+  // for the paper's law, so its pair records stay as small as they are): pairs aligned with pairs_,
+  // walls per particle (one law for the three walls: they are of one material).
   struct HertzPair {
     HertzMindlinLaw law;
     Eigen::Vector3d shear_m = Eigen::Vector3d::Zero();
   };
   std::vector<HertzPair> hertz_pairs_;
   std::vector<HertzMindlinLaw> hertz_wall_laws_;
-  std::array<std::vector<Eigen::Vector3d>, wall_count> hertz_wall_shear_;
   std::vector<double> x_at_build_, y_at_build_, z_at_build_;
 
   WallForces wall_forces_;
