@@ -180,3 +180,29 @@ TEST_CASE("Hertz-Mindlin in the engine: the forces of the peers' contact check, 
   CHECK(s.fz[2] == Approx(156.215534050084).epsilon(1e-12));
   CHECK(s.fx[2] == Approx(-0.0514265841296602).epsilon(1e-12));
 }
+
+TEST_CASE("Hertz-Mindlin in the engine: unequal spheres whose tangential damping exceeds mu F_N, as LIGGGHTS prints them",
+          "[hertz_mindlin][dem]") {
+  // LIGGGHTS-PUBLIC 3.8 (Debian), the materials of ../shared/peers/liggghts/in.common, no gravity:
+  // spheres of 5.98 and 3.4572 mm at (0.03, 0, 0.02) and (0.03, 0, 0.02471859), 10 nm into each
+  // other, the small one at (1.3, 0.4, -0.1) mm/s. Its tangential damping (1.4 mN) is above
+  // mu F_N (0.8 mN): LIGGGHTS caps only the spring. Its printed forces on the small sphere,
+  // before a step and after one of 0.1 us (`run 0`, `run 1`):
+  ugm::Particles p;
+  p.add(0.03, 0.0, 0.02, 0.00299, sphere_mass(0.00299), granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.02471859, 0.0017286, sphere_mass(0.0017286), granite.youngs_modulus_Pa);
+  p.vx = {0.0, 0.0013}, p.vy = {0.0, 0.0004}, p.vz = {0.0, -0.0001};
+  ugm::MaterialParameters material = hertz_material(0.5);
+  material.gravity_m_per_s2 = 0.0;
+  ugm::DemSystem system(p, material, ugm::Mould{1.0, 1e9, 0.0, false}, 1e-3);
+  system.start_from_current_velocities();
+  const ugm::Particles& s = system.particles();
+  system.step(1e-7);
+  CHECK(s.fx[1] == Approx(-0.00132635171987554).epsilon(1e-12));
+  CHECK(s.fy[1] == Approx(-0.000408108221500167).epsilon(1e-12));
+  CHECK(s.fz[1] == Approx(0.00112216890145503).epsilon(1e-12));
+  system.step(1e-7);
+  CHECK(s.fx[1] == Approx(-0.00134346133301576).epsilon(1e-12));
+  CHECK(s.fy[1] == Approx(-0.000413372717851002).epsilon(1e-12));
+  CHECK(s.fz[1] == Approx(0.00112245823918408).epsilon(1e-12));
+}
