@@ -43,9 +43,9 @@ HertzMindlinResponse HertzMindlinLaw::evaluate(double overlap_m, const Eigen::Ve
   const double spring = kt * shear.norm();
   const double limit = friction_coefficient_ * std::abs(r.normal_force_N);
   r.sliding = spring > limit;
-  if (r.sliding) {
-    r.tangential_force_N = spring > 0.0 ? Eigen::Vector3d(-kt * shear * (limit / spring)) : Eigen::Vector3d::Zero();
-    if (spring > 0.0) shear = -r.tangential_force_N / kt;
+  if (r.sliding) {  // spring > limit >= 0: cut back to the cap, and the kept shear with it
+    r.tangential_force_N = -kt * shear * (limit / spring);
+    shear = -r.tangential_force_N / kt;
   } else {
     r.tangential_force_N = -kt * shear - tangential_damping_ * fourth_root * tangential_velocity;
   }
