@@ -3,8 +3,9 @@
 #   same                        mpirun -np 3 gives the fit and the run rows of the run without MPI
 #   worker_killed_job_goes_on   a worker killed mid-run under --enable-recovery: its run is recorded
 #                               as lost and handed to the other rank; the fit finishes, same result
-#   worker_killed_job_stops     a worker killed under mpirun's default: the job stops, rank 0
-#                               records the runs in flight as lost, and the same command resumes
+#   worker_killed_job_stops     a worker killed under mpirun's default: the job stops, the runs in
+#                               flight are recorded as lost by rank 0 or read as interrupted (when
+#                               mpirun's SIGKILL came first), and the same command resumes
 #                               the study to the same result; nothing finished is simulated again
 #   reference                   the fit without MPI the others compare with (a CTest fixture)
 # usage: mpi_test.sh MODE UGMCALIB MINI_EXPERIMENT MPIRUN WORK_DIR REFERENCE_DIR
@@ -102,9 +103,15 @@ case $mode in
     # Rank 0 says which runs it recorded as lost, but mpirun may have closed its output by then:
     # the record is the promise, the message a courtesy.
     grep -q "runs in flight recorded as lost .*the same command resumes the study" mpi.err && said=", and said so" || said=""
-    [ "$(sql mpi.sqlite "SELECT count(*) FROM runs WHERE status = 'running'")" -eq 0 ] || fail "a run was left running, not recorded as lost"
+    # mpirun sends SIGKILL at most odls_base_sigkill_timeout (1 s) after SIGTERM, and at once when
+    # the other ranks' exits cut its wait short, so rank 0 records the runs in flight as lost only
+    # when it is given the time; a row it could not record stays `running` with a dead process and
+    # reads `interrupted`. Either way no run reads as running, and none is done with partial outputs.
     lost=$(sql mpi.sqlite "SELECT count(*) FROM runs WHERE status = 'failed' AND error LIKE 'lost: the MPI job was stopped%'")
-    [ "$lost" -ge 1 ] || fail "no run recorded as lost"
+    interrupted=$("$cli" runs list --db mpi.sqlite --limit 0 --status interrupted --json | grep -c '"status": "interrupted"')
+    running=$("$cli" runs list --db mpi.sqlite --limit 0 --status running --json | grep -c '"status": "running"')
+    [ "$running" -eq 0 ] || fail "$running runs read as running after the job stopped"
+    [ $((lost + interrupted)) -ge 1 ] || fail "no run recorded as lost or shown as interrupted; the killed worker's run is missing"
     before=$(done_runs mpi.sqlite)
     "$cli" "${args[@]}" --db mpi.sqlite --out mpi >/dev/null 2>resume.err || { cat resume.err; fail "the resumed fit"; }
     field() { grep -o "\"$1\": [^,]*" "$2" | head -1 | sed 's/.*: //'; }
@@ -116,7 +123,7 @@ case $mode in
     grep -v '"runs_simulated"\|"runs_reused"' mpi/fit_mini_equal.json >mpi/fit_mini_equal.tmp && mv mpi/fit_mini_equal.tmp mpi/fit_mini_equal.json
     same_fit mpi
     same_rows mpi.sqlite
-    echo "worker $killed killed: the job stopped with $lost runs recorded as lost$said and $before done; the same command resumed it to the same fit"
+    echo "worker $killed killed: the job stopped with $lost runs recorded as lost$said, $interrupted left interrupted, and $before done; the same command resumed it to the same fit"
     ;;
   *) fail "unknown mode" ;;
 esac
