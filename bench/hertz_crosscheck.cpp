@@ -6,10 +6,14 @@
 // N), so bench/compare_liggghts_hertz.sh can set the two side by side. Not a test.
 //
 // usage: hertz_crosscheck [PACKING.csv] [TRAVEL_MM] [RECORD_STEPS] [THREADS] [NUDGE_M]
+//                         [POSITIONS_EVERY POSITIONS_FILE]
 //        (defaults: the peers' D_settled_particles.csv, 0.3 mm, 975 steps = 5 um, 2 threads, 0)
 //        NUDGE_M moves every sphere by that much along x, to and fro by its index: runs nudged by
 //        1e-15 m (some hundred units of the last place, as two codes' rounding) or 1e-12 m show how
 //        far the trajectory amplifies differences no measurement could see.
+//        POSITIONS_EVERY > 0 writes every sphere's position to POSITIONS_FILE after each that many
+//        steps ("STEP k", then "id x y z" to 17 digits, ids in the packing's order from 1), the
+//        steps counted as LIGGGHTS counts them (bench/trace_liggghts_hertz.sh).
 
 #include <chrono>
 #include <cmath>
@@ -29,8 +33,16 @@ int main(int argc, char** argv) {
   const long record_steps = argc > 3 ? std::atol(argv[3]) : 975;
   const int threads = argc > 4 ? std::atoi(argv[4]) : 2;
   const double nudge_m = argc > 5 ? std::atof(argv[5]) : 0.0;
-  if (!(travel_mm > 0.0 && travel_mm <= 20.0) || record_steps < 1 || threads < 1 || !(std::abs(nudge_m) < 1e-6)) {
-    std::fprintf(stderr, "hertz_crosscheck: TRAVEL_MM in (0, 20], RECORD_STEPS >= 1, THREADS >= 1 and |NUDGE_M| < 1e-6 expected\n");
+  const long positions_every = argc > 6 ? std::atol(argv[6]) : 0;
+  if (!(travel_mm > 0.0 && travel_mm <= 20.0) || record_steps < 1 || threads < 1 || !(std::abs(nudge_m) < 1e-6) || positions_every < 0 ||
+      (positions_every > 0 && argc < 8)) {
+    std::fprintf(stderr, "hertz_crosscheck: TRAVEL_MM in (0, 20], RECORD_STEPS >= 1, THREADS >= 1, |NUDGE_M| < 1e-6 and POSITIONS_EVERY >= 0 "
+                         "(with a POSITIONS_FILE) expected\n");
+    return 2;
+  }
+  std::FILE* positions = nullptr;
+  if (positions_every > 0 && !(positions = std::fopen(argv[7], "w"))) {
+    std::fprintf(stderr, "hertz_crosscheck: cannot write POSITIONS_FILE %s\n", argv[7]);
     return 2;
   }
   // The peers' step: 0.19983 of Rayleigh's for the smallest sphere, so that 0.1 mm is 19 500 steps.
@@ -52,7 +64,7 @@ int main(int argc, char** argv) {
   material.friction = material.wall_friction = 0.7;
   material.local_damping = 0.0;
   ugm::DemSystem system(std::move(particles), material, ugm::Mould{0.05, top, -head_speed_m_per_s, true},
-                        ugm::creeping_skin_m(d_min));
+                        1e-3);  // in.common: `neighbor 0.001 bin`, so the same pairs keep their history (dem_system.cpp)
   system.set_threads(threads, true);
   system.start_from_current_velocities();  // as the peers' velocity Verlet starts
 
@@ -74,6 +86,17 @@ int main(int argc, char** argv) {
       std::printf("%.4f,%.9g,%.9g\n", displacement_mm, system.wall_forces().head_N, interval_sum / double(record_steps));
       interval_sum = 0.0;
     }
+    // After our step k the spheres are where LIGGGHTS has them after its step k: our step takes
+    // the forces and then moves, LIGGGHTS's moves and then takes them (its `run 0` took the first).
+    if (positions && k % positions_every == 0) {
+      const ugm::Particles& p = system.particles();
+      std::fprintf(positions, "STEP %ld\n", k);
+      for (std::size_t i = 0; i < p.size(); ++i) std::fprintf(positions, "%zu %.17g %.17g %.17g\n", i + 1, p.x[i], p.y[i], p.z[i]);
+    }
+  }
+  if (positions && std::fclose(positions) != 0) {
+    std::fprintf(stderr, "hertz_crosscheck: writing POSITIONS_FILE %s failed\n", argv[7]);
+    return 1;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("# %.1f s, %.3g particle-steps/s, %llu neighbour rebuilds, %zu contacts at the end\n", seconds,

@@ -262,7 +262,12 @@ int DemSystem::pair_forces(double dt_s) {
     const double distance_sq = dx * dx + dy * dy + dz * dz;
     const double reach = p.radius[i] + p.radius[j];
     if (distance_sq >= reach * reach) {
-      // Open: deleted with its history (MODEL.md §3); the record stays as a candidate.
+      // Open: deleted with its history (MODEL.md §3); the record stays as a candidate. The
+      // Hertz-Mindlin shear is not cleared: LIGGGHTS 3.8 clears a pair's history only in
+      // surfacesClose, which its pair loop calls only inside contact_distance_factor (default 1,
+      // so never), and fix contacthistory carries a pair's history across neighbour rebuilds
+      // while the pair stays a neighbour. A pair that parts and touches again within the skin so
+      // resumes with its old shear; found by tracing the D packing (step 29, README).
       if (pair_flags_[pk] != 0) {
         PairContact& c = pairs_[pk];
         c.max_overlap_m = 0.0;
@@ -270,7 +275,6 @@ int DemSystem::pair_forces(double dt_s) {
         c.tangential_stiffness = 0.0;
         c.normal_force_N = 0.0;
         pair_force_on_i_[pk].setZero();
-        if constexpr (hertz) hertz_pairs_[pk].shear_m.setZero();
         pair_flags_[pk] = 0;
       }
       continue;

@@ -206,3 +206,46 @@ TEST_CASE("Hertz-Mindlin in the engine: unequal spheres whose tangential damping
   CHECK(s.fy[1] == Approx(-0.000413372717851002).epsilon(1e-12));
   CHECK(s.fz[1] == Approx(0.00112245823918408).epsilon(1e-12));
 }
+
+TEST_CASE("Hertz-Mindlin in the engine: a pair that parts and touches again resumes with its old shear, as LIGGGHTS 3.8 does",
+          "[hertz_mindlin][dem]") {
+  // LIGGGHTS-PUBLIC 3.8 (Debian) clears a pair's shear only in surfacesClose, which its pair loop
+  // never calls at the default contact_distance_factor, and keeps it while the pair stays a
+  // neighbour (dem_system.cpp). The deck: the materials of ../shared/peers/liggghts/in.common, no
+  // gravity, `neighbor 0.001 bin`, a 6 mm sphere at (0.03, 0, 0.028001) moving at (3, 1, -50)
+  // mm/s between two 10 mm spheres at z 0.02 and 0.036002, a thousand times as dense, so that it
+  // bounces between them: it touches the lower one over steps 201-759 of 0.1 us, the upper one over
+  // 1561-2202 and the lower one again from 3811. Its printed forces on the small sphere (`fix print`,
+  // 15 digits) at the new touch, one step later and inside that contact:
+  ugm::Particles p;
+  const double heavy = 1000.0 * sphere_mass(0.005);
+  p.add(0.03, 0.0, 0.02, 0.005, heavy, granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.028001, 0.003, sphere_mass(0.003), granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.036002, 0.005, heavy, granite.youngs_modulus_Pa);
+  p.vx = {0.0, 0.003, 0.0}, p.vy = {0.0, 0.001, 0.0}, p.vz = {0.0, -0.05, 0.0};
+  ugm::MaterialParameters material = hertz_material(0.5);
+  material.gravity_m_per_s2 = 0.0;
+  ugm::DemSystem system(p, material, ugm::Mould{1.0, 1e9, 0.0, false}, 1e-3);
+  system.start_from_current_velocities();
+  const ugm::Particles& s = system.particles();
+  long done = 0;
+  const auto forces_after = [&](long liggghts_step) {  // our first step is LIGGGHTS's `run 0`
+    for (; done <= liggghts_step; ++done) system.step(1e-7);
+    return Vector3d(s.fx[1], s.fy[1], s.fz[1]);
+  };
+  const Vector3d first_end = forces_after(759);
+  CHECK(first_end.x() == Approx(0.0025986803166372).epsilon(1e-11));
+  CHECK(first_end.z() == Approx(-0.0358210739873473).epsilon(1e-11));
+  CHECK(forces_after(760).norm() == 0.0);  // parted
+  const Vector3d touch = forces_after(3811);
+  CHECK(touch.x() == Approx(-0.000127454202753949).epsilon(1e-11));
+  CHECK(touch.y() == Approx(-4.24847342512609e-05).epsilon(1e-11));
+  CHECK(touch.z() == Approx(0.0220489704288934).epsilon(1e-11));
+  const Vector3d next = forces_after(3812);
+  CHECK(next.x() == Approx(8.37883895850623e-05).epsilon(1e-11));
+  CHECK(next.y() == Approx(2.79294631950646e-05).epsilon(1e-11));
+  CHECK(next.z() == Approx(0.0266078338702718).epsilon(1e-11));
+  const Vector3d inside = forces_after(3900);
+  CHECK(inside.x() == Approx(0.00208979542479213).epsilon(1e-11));
+  CHECK(inside.z() == Approx(0.101586179228225).epsilon(1e-11));
+}
