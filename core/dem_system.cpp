@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -35,7 +36,7 @@ void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
 }
 
 DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
-    : particles_(std::move(particles)),
+    : original_index_(spatial_order(particles)),
       material_(material),
       thread_tuner_(omp_get_max_threads()),
       mould_(mould),
@@ -43,7 +44,10 @@ DemSystem::DemSystem(Particles particles, const MaterialParameters& material, co
       tangential_(material.poisson_ratio, material.friction),
       wall_tangential_(material.poisson_ratio, material.wall_friction) {
   if (!(skin_m > 0.0)) throw std::invalid_argument("DemSystem: Verlet skin must be positive");
+  particles_ = gathered(particles, original_index_);
   const std::size_t n = particles_.size();
+  engine_index_.assign(n, 0);
+  for (std::uint32_t k = 0; k < n; ++k) engine_index_[original_index_[k]] = k;
   for (auto& wall : walls_) wall.assign(n, WallContact{});
   for (auto& flags : wall_has_history_) flags.assign(n, 0);
   wall_radius_factor_.assign(n, 0.0);
@@ -101,8 +105,9 @@ void DemSystem::enable_failure(const FailureLaw& failure, const Weakening& weake
   weakening_ = &weakening;
   later_quantiles_.assign(quantiles.begin() + static_cast<std::ptrdiff_t>(n), quantiles.end());
   broke_this_step_.assign(n, 0);
+  caller_view_current_ = false;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    particles_.strength_factor[i] = failure.strength_factor(quantiles[i]);
+    particles_.strength_factor[i] = failure.strength_factor(quantiles[original_index_[i]]);
     particles_.may_fracture[i] = 1;
     wall_radius_factor_[i] = failure.radius_factor(effective_radius_against_wall(particles_.radius[i]));
   }
@@ -145,7 +150,13 @@ void DemSystem::set_skin(double skin_m) {
 }
 
 void DemSystem::rebuild_neighbours() {
-  const std::vector<CandidatePair> candidates = find_candidate_pairs(particles_, skin_m_);
+  std::vector<CandidatePair> candidates = find_candidate_pairs(particles_, skin_m_);
+  // Each pair keeps the orientation the caller's order gives it (i the lower caller index), so its
+  // arithmetic (j to i, i minus j) is the same whatever the engine's order.
+  for (CandidatePair& c : candidates)
+    if (original_index_[c.i] > original_index_[c.j]) std::swap(c.i, c.j);
+  std::sort(candidates.begin(), candidates.end(),
+            [](const CandidatePair& a, const CandidatePair& b) { return a.i < b.i || (a.i == b.i && a.j < b.j); });
   if (candidates.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::length_error("DemSystem: " + std::to_string(candidates.size()) + " candidate pairs, more than the incidence index holds");
   std::vector<PairContact> rebuilt;
@@ -182,8 +193,15 @@ void DemSystem::rebuild_neighbours() {
   for (std::size_t k = 0; k < pairs_.size(); ++k) ++incidence_start_[pair_i_[k] + 1], ++incidence_start_[pair_j_[k] + 1];
   for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
   incidence_.assign(incidence_start_[n], 0);
+  // Each particle's pairs in the caller's pair order: its forces are summed in that order.
+  pairs_in_caller_order_.resize(pairs_.size());
+  std::iota(pairs_in_caller_order_.begin(), pairs_in_caller_order_.end(), 0u);
+  std::sort(pairs_in_caller_order_.begin(), pairs_in_caller_order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint32_t ai = original_index_[pair_i_[a]], bi = original_index_[pair_i_[b]];
+    return ai < bi || (ai == bi && original_index_[pair_j_[a]] < original_index_[pair_j_[b]]);
+  });
   std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  for (const std::uint32_t k : pairs_in_caller_order_) {
     incidence_[fill[pair_i_[k]]++] = static_cast<std::int32_t>(k) + 1;
     incidence_[fill[pair_j_[k]]++] = -(static_cast<std::int32_t>(k) + 1);
   }
@@ -254,7 +272,7 @@ int DemSystem::pair_forces(double dt_s) {
   const Particles& p = particles_;
   const long pair_count = static_cast<long>(pairs_.size());
   int any_break = 0;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(pair_count)) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(| : any_break)
   for (long k = 0; k < pair_count; ++k) {
     const std::size_t pk = static_cast<std::size_t>(k);
     const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
@@ -329,7 +347,7 @@ void DemSystem::compute_forces_of(double dt_s) {
   int any_break = pair_forces<hertz>(dt_s);
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(static_cast<long>(n))) reduction(| : any_break)
+#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(| : any_break)
   for (long li = 0; li < static_cast<long>(n); ++li) {
     const std::uint32_t i = static_cast<std::uint32_t>(li);
     Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
@@ -357,7 +375,7 @@ void DemSystem::compute_forces_of(double dt_s) {
 
   // Observables in particle order: the same sum whatever the thread count.
   WallForces sums;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (const std::uint32_t i : engine_index_) {
     sums.plate_N += wall_normal_force_[0][i];
     sums.cylinder_radial_N += wall_normal_force_[1][i];
     sums.head_N += wall_normal_force_[2][i];
@@ -392,15 +410,15 @@ void DemSystem::apply_fractures() {
     p.may_fracture[i] = outcome.may_fracture_again;
     if (outcome.may_fracture_again) {
       // A fresh strength for the fragment, its quantile the next of its own, for its smaller size.
-      const std::size_t later = static_cast<std::size_t>(p.fracture_count[i] - 1) * p.size() + i;
+      const std::size_t later = static_cast<std::size_t>(p.fracture_count[i] - 1) * p.size() + original_index_[i];
       p.strength_factor[i] = failure_->strength_factor(later_quantiles_.at(later)) * failure_->strength_scale_for_size(outcome.fragment_size_ratio);
     }
-    fractures_.push_back({i, time_s_, mould_.head_z_m, p.x[i], p.y[i], p.z[i], 2.0 * p.radius[i], kind, partner,
-                          force, critical});
+    fractures_.push_back({original_index_[i], time_s_, mould_.head_z_m, p.x[i], p.y[i], p.z[i], 2.0 * p.radius[i], kind,
+                          original_index_[partner], force, critical});
     changed.push_back(i);
   };
-  // Fixed order: pairs by (i, j), then walls by particle.
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  // Fixed order: pairs by (i, j), then walls by particle, in the caller's order.
+  for (const std::uint32_t k : pairs_in_caller_order_) {
     if (!(pair_flags_[k] & (pair_breaks_i | pair_breaks_j))) continue;
     const PairContact& c = pairs_[k];
     const std::uint32_t i = pair_i_[k], j = pair_j_[k];
@@ -409,7 +427,7 @@ void DemSystem::apply_fractures() {
   }
   const ContactKind kinds[wall_count] = {ContactKind::plate, ContactKind::cylinder, ContactKind::head};
   for (int wall = 0; wall < wall_count; ++wall)
-    for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (const std::uint32_t i : engine_index_)
       if (walls_[wall][i].breaks)
         fracture(i, kinds[wall], i, walls_[wall][i].normal_force_N, critical_force_N(p.strength_factor[i], wall_radius_factor_[i]));
   // The weakened modulus acts from the next force evaluation on (MODEL.md §6).
@@ -441,7 +459,7 @@ void DemSystem::step(double dt_s) {
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
   const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
-#pragma omp parallel for num_threads(step_threads_) schedule(dynamic, chunk_of(n)) reduction(max : max_drift_sq)
+#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(max : max_drift_sq)
   for (long li = 0; li < n; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const double inverse_mass = 1.0 / p.mass[i];
@@ -459,6 +477,7 @@ void DemSystem::step(double dt_s) {
   if (mould_.head_present) mould_.head_z_m += dt_s * mould_.head_velocity_m_per_s;
   time_s_ += dt_s;
   ++steps_;
+  caller_view_current_ = false;
   // Two particles each moving half the skin can just have closed the gap the skin left.
   const bool rebuild = max_drift_sq > 0.25 * skin_m_ * skin_m_;
   if (rebuild) rebuild_neighbours();
@@ -473,9 +492,17 @@ std::size_t DemSystem::contact_count() const {
   return count;
 }
 
+const Particles& DemSystem::particles() const {
+  if (!caller_view_current_) {
+    scatter_into(particles_, original_index_, caller_view_);
+    caller_view_current_ = true;
+  }
+  return caller_view_;
+}
+
 double DemSystem::kinetic_energy_J() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i)
+  for (const std::uint32_t i : engine_index_)
     e += 0.5 * particles_.mass[i] *
          (particles_.vx[i] * particles_.vx[i] + particles_.vy[i] * particles_.vy[i] + particles_.vz[i] * particles_.vz[i]);
   return e;
@@ -483,14 +510,14 @@ double DemSystem::kinetic_energy_J() const {
 
 double DemSystem::gravitational_energy_J() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) e += particles_.mass[i] * material_.gravity_m_per_s2 * particles_.z[i];
+  for (const std::uint32_t i : engine_index_) e += particles_.mass[i] * material_.gravity_m_per_s2 * particles_.z[i];
   return e;
 }
 
 double DemSystem::elastic_energy_J() const {
   const Particles& p = particles_;
   double e = 0.0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  for (const std::uint32_t k : pairs_in_caller_order_) {
     const PairContact& c = pairs_[k];
     const std::uint32_t i = pair_i_[k], j = pair_j_[k];
     const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
@@ -502,7 +529,7 @@ double DemSystem::elastic_energy_J() const {
     e += c.law.elastic_energy_J(overlap, NormalHistory{c.max_overlap_m});
     e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
   }
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (const std::uint32_t i : engine_index_) {
     const double r = p.radius[i];
     const double overlaps[wall_count] = {r - p.z[i], std::hypot(p.x[i], p.y[i]) + r - mould_.inner_radius_m,
                                          mould_.head_present ? p.z[i] + r - mould_.head_z_m : -1.0};
@@ -521,8 +548,8 @@ double DemSystem::elastic_energy_J() const {
 
 std::vector<DemSystem::PairForce> DemSystem::pair_forces() const {
   std::vector<PairForce> out;
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (pairs_[k].normal_force_N > 0.0) out.push_back({pair_i_[k], pair_j_[k], pairs_[k].normal_force_N});
+  for (const std::uint32_t k : pairs_in_caller_order_)
+    if (pairs_[k].normal_force_N > 0.0) out.push_back({original_index_[pair_i_[k]], original_index_[pair_j_[k]], pairs_[k].normal_force_N});
   return out;
 }
 

@@ -20,6 +20,7 @@
 #include "core/cell_grid.hpp"
 #include "core/contact_pair.hpp"
 #include "core/hertz_mindlin_law.hpp"
+#include "core/spatial_order.hpp"
 #include "core/mould.hpp"
 #include "core/normal_law.hpp"
 #include "core/particles.hpp"
@@ -112,7 +113,11 @@ class DemSystem {
   void set_threads(int threads, bool adaptive = true);
   const ThreadTuner& thread_tuner() const { return thread_tuner_; }
 
-  const Particles& particles() const { return particles_; }
+  // The particles in the order they were given (indices here, in fractures() and pair_forces() are
+  // that order's). The engine keeps them in a spatial order (spatial_order.hpp), with every sum
+  // taken in the given order, so the order changes where data lie, never a result; this copy is
+  // brought up to date when asked for after a step.
+  const Particles& particles() const;
   Mould& mould() { return mould_; }
   const Mould& mould() const { return mould_; }
   const MaterialParameters& material() const { return material_; }
@@ -165,10 +170,11 @@ class DemSystem {
   static constexpr std::uint8_t pair_has_history = 1, pair_breaks_i = 2, pair_breaks_j = 4;
   static constexpr int wall_count = 3;  // plate, cylinder, head
 
-  // Iterations a thread takes at a time in a loop of `count`: 8 chunks a thread, so a thread slowed
-  // by its core (the machine is shared) or by a region dense in contacts takes fewer, and at least
-  // 64, so a small specimen (500 spheres) is not handed out iteration by iteration.
-  long chunk_of(long count) const { return std::max(64L, count / (8L * step_threads_)); }
+  // The step's loops split their range into one contiguous share a thread (static schedule): with
+  // the particles in spatial order a share is a region, the same every step, so each thread's
+  // particles, pairs and forces stay in its own core's cache. Chunks handed out as threads come
+  // free (dynamic) moved every cache line between the cores each step: 2 threads ran at x1.03 of
+  // one on the D packing. A core slowed by another process is the thread tuner's (thread_tuner.hpp).
   NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
   NormalLaw wall_law(std::uint32_t i) const;
   bool hertz_mindlin() const { return material_.contact_model == ContactModel::hertz_mindlin; }
@@ -192,7 +198,14 @@ class DemSystem {
   WallTouch wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum);
   void clear_wall_contact(int wall, std::uint32_t i);
 
-  Particles particles_;
+  Particles particles_;  // in the engine's (spatial) order
+  // original_index_[engine index] = the caller's index; engine_index_ the inverse.
+  std::vector<std::uint32_t> original_index_, engine_index_;
+  mutable Particles caller_view_;  // particles_ in the caller's order, for particles()
+  mutable bool caller_view_current_ = false;
+  // Pair indices ordered by the pair's particles in the caller's order: the order of the sums
+  // over pairs (each particle's incidence, fractures, energies) before the engine kept its own.
+  std::vector<std::uint32_t> pairs_in_caller_order_;
   MaterialParameters material_;
   ThreadTuner thread_tuner_;
   bool adaptive_threads_ = true;

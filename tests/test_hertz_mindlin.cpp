@@ -169,16 +169,15 @@ TEST_CASE("Hertz-Mindlin in the engine: the forces of the peers' contact check, 
   ugm::DemSystem system(p, material, ugm::Mould{1.0, 1e9, 0.0, false}, 1e-3);
   system.start_from_current_velocities();  // their velocities are at the present positions
   system.step(1e-7);  // the forces at the start: LIGGGHTS's `run 0`
-  const ugm::Particles& s = system.particles();
-  CHECK(s.fz[0] == Approx(129.389372305159).epsilon(1e-12));
-  CHECK(s.fx[0] == Approx(-0.0908136957996293).epsilon(1e-12));
-  CHECK(s.fz[2] == Approx(156.491647475963).epsilon(1e-12));
-  CHECK(s.fx[2] == Approx(-0.0504348278120516).epsilon(1e-12));
+  CHECK(system.particles().fz[0] == Approx(129.389372305159).epsilon(1e-12));
+  CHECK(system.particles().fx[0] == Approx(-0.0908136957996293).epsilon(1e-12));
+  CHECK(system.particles().fz[2] == Approx(156.491647475963).epsilon(1e-12));
+  CHECK(system.particles().fx[2] == Approx(-0.0504348278120516).epsilon(1e-12));
   system.step(1e-7);  // after one step: `run 1`
-  CHECK(s.fz[0] == Approx(129.182196658464).epsilon(1e-12));
-  CHECK(s.fx[0] == Approx(-0.0924237247015746).epsilon(1e-12));
-  CHECK(s.fz[2] == Approx(156.215534050084).epsilon(1e-12));
-  CHECK(s.fx[2] == Approx(-0.0514265841296602).epsilon(1e-12));
+  CHECK(system.particles().fz[0] == Approx(129.182196658464).epsilon(1e-12));
+  CHECK(system.particles().fx[0] == Approx(-0.0924237247015746).epsilon(1e-12));
+  CHECK(system.particles().fz[2] == Approx(156.215534050084).epsilon(1e-12));
+  CHECK(system.particles().fx[2] == Approx(-0.0514265841296602).epsilon(1e-12));
 }
 
 TEST_CASE("Hertz-Mindlin in the engine: unequal spheres whose tangential damping exceeds mu F_N, as LIGGGHTS prints them",
@@ -196,15 +195,14 @@ TEST_CASE("Hertz-Mindlin in the engine: unequal spheres whose tangential damping
   material.gravity_m_per_s2 = 0.0;
   ugm::DemSystem system(p, material, ugm::Mould{1.0, 1e9, 0.0, false}, 1e-3);
   system.start_from_current_velocities();
-  const ugm::Particles& s = system.particles();
   system.step(1e-7);
-  CHECK(s.fx[1] == Approx(-0.00132635171987554).epsilon(1e-12));
-  CHECK(s.fy[1] == Approx(-0.000408108221500167).epsilon(1e-12));
-  CHECK(s.fz[1] == Approx(0.00112216890145503).epsilon(1e-12));
+  CHECK(system.particles().fx[1] == Approx(-0.00132635171987554).epsilon(1e-12));
+  CHECK(system.particles().fy[1] == Approx(-0.000408108221500167).epsilon(1e-12));
+  CHECK(system.particles().fz[1] == Approx(0.00112216890145503).epsilon(1e-12));
   system.step(1e-7);
-  CHECK(s.fx[1] == Approx(-0.00134346133301576).epsilon(1e-12));
-  CHECK(s.fy[1] == Approx(-0.000413372717851002).epsilon(1e-12));
-  CHECK(s.fz[1] == Approx(0.00112245823918408).epsilon(1e-12));
+  CHECK(system.particles().fx[1] == Approx(-0.00134346133301576).epsilon(1e-12));
+  CHECK(system.particles().fy[1] == Approx(-0.000413372717851002).epsilon(1e-12));
+  CHECK(system.particles().fz[1] == Approx(0.00112245823918408).epsilon(1e-12));
 }
 
 TEST_CASE("Hertz-Mindlin in the engine: a pair that parts and touches again resumes with its old shear, as LIGGGHTS 3.8 does",
@@ -227,11 +225,10 @@ TEST_CASE("Hertz-Mindlin in the engine: a pair that parts and touches again resu
   material.gravity_m_per_s2 = 0.0;
   ugm::DemSystem system(p, material, ugm::Mould{1.0, 1e9, 0.0, false}, 1e-3);
   system.start_from_current_velocities();
-  const ugm::Particles& s = system.particles();
   long done = 0;
   const auto forces_after = [&](long liggghts_step) {  // our first step is LIGGGHTS's `run 0`
     for (; done <= liggghts_step; ++done) system.step(1e-7);
-    return Vector3d(s.fx[1], s.fy[1], s.fz[1]);
+    return Vector3d(system.particles().fx[1], system.particles().fy[1], system.particles().fz[1]);
   };
   const Vector3d first_end = forces_after(759);
   CHECK(first_end.x() == Approx(0.0025986803166372).epsilon(1e-11));
