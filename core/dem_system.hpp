@@ -115,9 +115,14 @@ class DemSystem {
 
   // The particles in the order they were given (indices here, in fractures() and pair_forces() are
   // that order's). The engine keeps them in a spatial order (spatial_order.hpp), with every sum
-  // taken in the given order, so the order changes where data lie, never a result; this copy is
-  // brought up to date when asked for after a step.
+  // taken in the given order, so the order changes where data lie, never a result. This copy is
+  // brought up to date by the call: a reference kept from before a step shows the state before it.
   const Particles& particles() const;
+  // The particles as the engine holds them, for scans whose result does not depend on the order
+  // (a test of every particle, a largest value), which spare particles() its copy; caller_index
+  // gives a particle's index in the caller's order.
+  const Particles& particles_in_engine_order() const { return particles_; }
+  std::uint32_t caller_index(std::uint32_t engine_index) const { return original_index_[engine_index]; }
   Mould& mould() { return mould_; }
   const Mould& mould() const { return mould_; }
   const MaterialParameters& material() const { return material_; }

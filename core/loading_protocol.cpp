@@ -23,8 +23,12 @@ constexpr double seating_target_multiple = 4.0;
 }  // namespace
 
 std::optional<std::string> diagnose_instability(const DemSystem& system) {
-  const Particles& p = system.particles();
+  // Every tenth step of a run: the engine's order spares a copy, and of the particles in trouble
+  // the one named is the first in the caller's order, as before the engine kept its own.
+  const Particles& p = system.particles_in_engine_order();
   const Mould& mould = system.mould();
+  std::optional<std::string> first;
+  std::uint32_t first_index = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double speed = std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
     const double rho = std::hypot(p.x[i], p.y[i]);
@@ -35,14 +39,17 @@ std::optional<std::string> diagnose_instability(const DemSystem& system) {
       cause = "left the mould";
     else if (speed > runaway_speed_m_per_s) cause = "speed " + std::to_string(speed) + " m/s";
     if (cause.empty()) continue;
+    const std::uint32_t index = system.caller_index(static_cast<std::uint32_t>(i));
+    if (first && index > first_index) continue;
     std::ostringstream message;
-    message << "unstable at step " << system.steps() << " (t = " << system.time_s() << " s): particle " << i
+    message << "unstable at step " << system.steps() << " (t = " << system.time_s() << " s): particle " << index
             << " (d = " << 2e3 * p.radius[i] << " mm at z = " << 1e3 * p.z[i] << " mm): " << cause
             << "; likely cause: time step too large for the contact stiffness (lower the time-step safety factor) "
                "or a head speed far from quasi-static";
-    return message.str();
+    first = message.str();
+    first_index = index;
   }
-  return std::nullopt;
+  return first;
 }
 
 namespace {
