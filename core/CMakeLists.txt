@@ -19,6 +19,7 @@ add_library(ugm_core
   particles.cpp
   mould.cpp
   cell_grid.cpp
+  range_balancer.cpp
   spatial_order.cpp
   dem_system.cpp
   thread_tuner.cpp

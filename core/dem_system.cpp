@@ -272,64 +272,74 @@ int DemSystem::pair_forces(double dt_s) {
   const Particles& p = particles_;
   const long pair_count = static_cast<long>(pairs_.size());
   int any_break = 0;
-#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(| : any_break)
-  for (long k = 0; k < pair_count; ++k) {
-    const std::size_t pk = static_cast<std::size_t>(k);
-    const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
-    const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
-    const double distance_sq = dx * dx + dy * dy + dz * dz;
-    const double reach = p.radius[i] + p.radius[j];
-    if (distance_sq >= reach * reach) {
-      // Open: deleted with its history (MODEL.md §3); the record stays as a candidate. The
-      // Hertz-Mindlin shear is not cleared: LIGGGHTS 3.8 clears a pair's history only in
-      // surfacesClose, which its pair loop calls only inside contact_distance_factor (default 1,
-      // so never), and fix contacthistory carries a pair's history across neighbour rebuilds
-      // while the pair stays a neighbour. A pair that parts and touches again within the skin so
-      // resumes with its old shear; found by tracing the D packing (step 29, README).
-      if (pair_flags_[pk] != 0) {
-        PairContact& c = pairs_[pk];
-        c.max_overlap_m = 0.0;
-        c.tangential_N.setZero();
-        c.tangential_stiffness = 0.0;
-        c.normal_force_N = 0.0;
-        pair_force_on_i_[pk].setZero();
-        pair_flags_[pk] = 0;
+  pair_shares_.prepare(step_threads_);
+  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
+#pragma omp parallel num_threads(step_threads_) reduction(| : any_break)
+  {
+    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+    const auto [first, last] = pair_shares_.share(thread, threads, pair_count);
+    const double started = omp_get_wtime();
+    for (long k = first; k < last; ++k) {
+      const std::size_t pk = static_cast<std::size_t>(k);
+      const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
+      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const double distance_sq = dx * dx + dy * dy + dz * dz;
+      const double reach = p.radius[i] + p.radius[j];
+      if (distance_sq >= reach * reach) {
+        // Open: deleted with its history (MODEL.md §3); the record stays as a candidate. The
+        // Hertz-Mindlin shear is not cleared: LIGGGHTS 3.8 clears a pair's history only in
+        // surfacesClose, which its pair loop calls only inside contact_distance_factor (default 1,
+        // so never), and fix contacthistory carries a pair's history across neighbour rebuilds
+        // while the pair stays a neighbour. A pair that parts and touches again within the skin so
+        // resumes with its old shear; found by tracing the D packing (step 29, README).
+        if (pair_flags_[pk] != 0) {
+          PairContact& c = pairs_[pk];
+          c.max_overlap_m = 0.0;
+          c.tangential_N.setZero();
+          c.tangential_stiffness = 0.0;
+          c.normal_force_N = 0.0;
+          pair_force_on_i_[pk].setZero();
+          pair_flags_[pk] = 0;
+        }
+        continue;
       }
-      continue;
+      PairContact& c = pairs_[pk];
+      const double distance = std::sqrt(distance_sq);
+      const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
+      double normal_force;
+      if constexpr (hertz) {
+        const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
+        HertzPair& h = hertz_pairs_[pk];
+        const HertzMindlinResponse hr = h.law.evaluate(reach - distance, normal, relative_velocity, dt_s, h.shear_m);
+        h.shear_m = hr.shear_m;
+        c.max_overlap_m = std::max(c.max_overlap_m, reach - distance);
+        c.normal_force_N = normal_force = hr.normal_force_N;
+        pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
+      } else {
+        const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
+        c.max_overlap_m = nr.history.max_overlap_m;
+        c.normal_force_N = normal_force = nr.force_N;
+        const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
+        const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
+                                                                   relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
+        c.tangential_N = tr.history.force_N;
+        c.tangential_stiffness = tr.history.stiffness_N_per_m;
+        pair_force_on_i_[pk] = nr.force_N * normal + c.tangential_N;
+      }
+      std::uint8_t flags = pair_has_history;
+      if (failure_) {
+        // F_C of each particle at this contact's R0 (eq. 15).
+        const bool breaks_i = p.may_fracture[i] && reaches_critical_force(normal_force, p.strength_factor[i], c.radius_factor, law_scale_);
+        const bool breaks_j = p.may_fracture[j] && reaches_critical_force(normal_force, p.strength_factor[j], c.radius_factor, law_scale_);
+        flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
+        any_break |= breaks_i | breaks_j;
+      }
+      pair_flags_[pk] = flags;
     }
-    PairContact& c = pairs_[pk];
-    const double distance = std::sqrt(distance_sq);
-    const Eigen::Vector3d normal(dx / distance, dy / distance, dz / distance);  // from j to i
-    double normal_force;
-    if constexpr (hertz) {
-      const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
-      HertzPair& h = hertz_pairs_[pk];
-      const HertzMindlinResponse hr = h.law.evaluate(reach - distance, normal, relative_velocity, dt_s, h.shear_m);
-      h.shear_m = hr.shear_m;
-      c.max_overlap_m = std::max(c.max_overlap_m, reach - distance);
-      c.normal_force_N = normal_force = hr.normal_force_N;
-      pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
-    } else {
-      const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
-      c.max_overlap_m = nr.history.max_overlap_m;
-      c.normal_force_N = normal_force = nr.force_N;
-      const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
-      const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
-                                                                 relative_velocity * dt_s, nr.mindlin_base, nr.force_N);
-      c.tangential_N = tr.history.force_N;
-      c.tangential_stiffness = tr.history.stiffness_N_per_m;
-      pair_force_on_i_[pk] = nr.force_N * normal + c.tangential_N;
-    }
-    std::uint8_t flags = pair_has_history;
-    if (failure_) {
-      // F_C of each particle at this contact's R0 (eq. 15).
-      const bool breaks_i = p.may_fracture[i] && reaches_critical_force(normal_force, p.strength_factor[i], c.radius_factor, law_scale_);
-      const bool breaks_j = p.may_fracture[j] && reaches_critical_force(normal_force, p.strength_factor[j], c.radius_factor, law_scale_);
-      flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
-      any_break |= breaks_i | breaks_j;
-    }
-    pair_flags_[pk] = flags;
+    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
+    if (thread == 0) threads_that_ran_ = threads;
   }
+  if (threads_that_ran_ == step_threads_) pair_shares_.took(share_seconds_, pair_count);
   return any_break;
 }
 
@@ -347,30 +357,40 @@ void DemSystem::compute_forces_of(double dt_s) {
   int any_break = pair_forces<hertz>(dt_s);
 
   const double g = material_.gravity_m_per_s2;
-#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(| : any_break)
-  for (long li = 0; li < static_cast<long>(n); ++li) {
-    const std::uint32_t i = static_cast<std::uint32_t>(li);
-    Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
-    for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
-      const std::int32_t e = incidence_[k];
-      if (e > 0)
-        force += pair_force_on_i_[static_cast<std::size_t>(e - 1)];
-      else
-        force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
-    }
-    for (int wall = 0; wall < wall_count; ++wall) {
-      const double overlap = wall_overlap(i, wall);
-      if (overlap <= 0.0) {
-        clear_wall_contact(wall, i);
-        wall_normal_force_[wall][i] = 0.0;
-        continue;
+  particle_shares_.prepare(step_threads_);
+  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
+#pragma omp parallel num_threads(step_threads_) reduction(| : any_break)
+  {
+    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+    const auto [first, last] = particle_shares_.share(thread, threads, static_cast<long>(n));
+    const double started = omp_get_wtime();
+    for (long li = first; li < last; ++li) {
+      const std::uint32_t i = static_cast<std::uint32_t>(li);
+      Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
+      for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
+        const std::int32_t e = incidence_[k];
+        if (e > 0)
+          force += pair_force_on_i_[static_cast<std::size_t>(e - 1)];
+        else
+          force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
       }
-      const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s, force);
-      any_break |= touch.breaks;
-      wall_normal_force_[wall][i] = touch.normal_force_N;
+      for (int wall = 0; wall < wall_count; ++wall) {
+        const double overlap = wall_overlap(i, wall);
+        if (overlap <= 0.0) {
+          clear_wall_contact(wall, i);
+          wall_normal_force_[wall][i] = 0.0;
+          continue;
+        }
+        const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s, force);
+        any_break |= touch.breaks;
+        wall_normal_force_[wall][i] = touch.normal_force_N;
+      }
+      p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
     }
-    p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
+    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
+    if (thread == 0) threads_that_ran_ = threads;
   }
+  if (threads_that_ran_ == step_threads_) particle_shares_.took(share_seconds_, static_cast<long>(n));
   fracture_candidates_ = any_break != 0;
 
   // Observables in particle order: the same sum whatever the thread count.
@@ -459,21 +479,31 @@ void DemSystem::step(double dt_s) {
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
   const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
-#pragma omp parallel for num_threads(step_threads_) schedule(static) reduction(max : max_drift_sq)
-  for (long li = 0; li < n; ++li) {
-    const std::size_t i = static_cast<std::size_t>(li);
-    const double inverse_mass = 1.0 / p.mass[i];
-    // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
-    p.vx[i] += kick_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
-    p.vy[i] += kick_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
-    p.vz[i] += kick_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
-    if (kept != 1.0) p.vx[i] *= kept, p.vy[i] *= kept, p.vz[i] *= kept;
-    p.x[i] += dt_s * p.vx[i];
-    p.y[i] += dt_s * p.vy[i];
-    p.z[i] += dt_s * p.vz[i];
-    const double ddx = p.x[i] - x_at_build_[i], ddy = p.y[i] - y_at_build_[i], ddz = p.z[i] - z_at_build_[i];
-    max_drift_sq = std::max(max_drift_sq, ddx * ddx + ddy * ddy + ddz * ddz);
+  move_shares_.prepare(step_threads_);
+  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
+#pragma omp parallel num_threads(step_threads_) reduction(max : max_drift_sq)
+  {
+    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+    const auto [first, last] = move_shares_.share(thread, threads, n);
+    const double started = omp_get_wtime();
+    for (long li = first; li < last; ++li) {
+      const std::size_t i = static_cast<std::size_t>(li);
+      const double inverse_mass = 1.0 / p.mass[i];
+      // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
+      p.vx[i] += kick_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
+      p.vy[i] += kick_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
+      p.vz[i] += kick_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
+      if (kept != 1.0) p.vx[i] *= kept, p.vy[i] *= kept, p.vz[i] *= kept;
+      p.x[i] += dt_s * p.vx[i];
+      p.y[i] += dt_s * p.vy[i];
+      p.z[i] += dt_s * p.vz[i];
+      const double ddx = p.x[i] - x_at_build_[i], ddy = p.y[i] - y_at_build_[i], ddz = p.z[i] - z_at_build_[i];
+      max_drift_sq = std::max(max_drift_sq, ddx * ddx + ddy * ddy + ddz * ddz);
+    }
+    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
+    if (thread == 0) threads_that_ran_ = threads;
   }
+  if (threads_that_ran_ == step_threads_) move_shares_.took(share_seconds_, n);
   if (mould_.head_present) mould_.head_z_m += dt_s * mould_.head_velocity_m_per_s;
   time_s_ += dt_s;
   ++steps_;

@@ -20,6 +20,7 @@
 #include "core/cell_grid.hpp"
 #include "core/contact_pair.hpp"
 #include "core/hertz_mindlin_law.hpp"
+#include "core/range_balancer.hpp"
 #include "core/spatial_order.hpp"
 #include "core/mould.hpp"
 #include "core/normal_law.hpp"
@@ -175,11 +176,6 @@ class DemSystem {
   static constexpr std::uint8_t pair_has_history = 1, pair_breaks_i = 2, pair_breaks_j = 4;
   static constexpr int wall_count = 3;  // plate, cylinder, head
 
-  // The step's loops split their range into one contiguous share a thread (static schedule): with
-  // the particles in spatial order a share is a region, the same every step, so each thread's
-  // particles, pairs and forces stay in its own core's cache. Chunks handed out as threads come
-  // free (dynamic) moved every cache line between the cores each step: 2 threads ran at x1.03 of
-  // one on the D packing. A core slowed by another process is the thread tuner's (thread_tuner.hpp).
   NormalLaw pair_law(std::uint32_t i, std::uint32_t j) const;
   NormalLaw wall_law(std::uint32_t i) const;
   bool hertz_mindlin() const { return material_.contact_model == ContactModel::hertz_mindlin; }
@@ -211,6 +207,15 @@ class DemSystem {
   // Pair indices ordered by the pair's particles in the caller's order: the order of the sums
   // over pairs (each particle's incidence, fractures, energies) before the engine kept its own.
   std::vector<std::uint32_t> pairs_in_caller_order_;
+  // The step's three loops split their range into one contiguous share a thread, sized by what
+  // the shares cost last step (range_balancer.hpp): with the particles in spatial order a share is
+  // a region, so each thread's particles, pairs and forces stay in its core's cache. Chunks handed
+  // out as threads came free (OpenMP's dynamic schedule) moved every cache line between the cores
+  // each step: 2 threads ran at x1.03 of one on the D packing. A core slowed by another process is
+  // the thread tuner's (thread_tuner.hpp).
+  RangeBalancer pair_shares_, particle_shares_, move_shares_;
+  std::vector<double> share_seconds_;  // each thread's time on its share of the loop just run
+  int threads_that_ran_ = 1;
   MaterialParameters material_;
   ThreadTuner thread_tuner_;
   bool adaptive_threads_ = true;
