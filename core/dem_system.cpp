@@ -271,14 +271,9 @@ template <bool hertz>
 int DemSystem::pair_forces(double dt_s) {
   const Particles& p = particles_;
   const long pair_count = static_cast<long>(pairs_.size());
-  int any_break = 0;
-  pair_shares_.prepare(step_threads_);
-  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
-#pragma omp parallel num_threads(step_threads_) reduction(| : any_break)
-  {
-    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
-    const auto [first, last] = pair_shares_.share(thread, threads, pair_count);
-    const double started = omp_get_wtime();
+  const auto either = [](int a, int b) { return a | b; };
+  return pair_loop_.run(step_threads_, pair_count, 0, either, [&](long first, long last) {
+    int any_break = 0;
     for (long k = first; k < last; ++k) {
       const std::size_t pk = static_cast<std::size_t>(k);
       const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
@@ -336,11 +331,8 @@ int DemSystem::pair_forces(double dt_s) {
       }
       pair_flags_[pk] = flags;
     }
-    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
-    if (thread == 0) threads_that_ran_ = threads;
-  }
-  if (threads_that_ran_ == step_threads_) pair_shares_.took(share_seconds_, pair_count);
-  return any_break;
+    return any_break;
+  });
 }
 
 void DemSystem::compute_forces(double dt_s) {
@@ -354,16 +346,12 @@ template <bool hertz>
 void DemSystem::compute_forces_of(double dt_s) {
   Particles& p = particles_;
   const std::size_t n = p.size();
-  int any_break = pair_forces<hertz>(dt_s);
+  const int pair_breaks = pair_forces<hertz>(dt_s);
 
   const double g = material_.gravity_m_per_s2;
-  particle_shares_.prepare(step_threads_);
-  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
-#pragma omp parallel num_threads(step_threads_) reduction(| : any_break)
-  {
-    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
-    const auto [first, last] = particle_shares_.share(thread, threads, static_cast<long>(n));
-    const double started = omp_get_wtime();
+  const auto either = [](int a, int b) { return a | b; };
+  const int wall_breaks = particle_loop_.run(step_threads_, static_cast<long>(n), 0, either, [&](long first, long last) {
+    int any_break = 0;
     for (long li = first; li < last; ++li) {
       const std::uint32_t i = static_cast<std::uint32_t>(li);
       Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
@@ -387,11 +375,9 @@ void DemSystem::compute_forces_of(double dt_s) {
       }
       p.fx[i] = force.x(), p.fy[i] = force.y(), p.fz[i] = force.z();
     }
-    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
-    if (thread == 0) threads_that_ran_ = threads;
-  }
-  if (threads_that_ran_ == step_threads_) particle_shares_.took(share_seconds_, static_cast<long>(n));
-  fracture_candidates_ = any_break != 0;
+    return any_break;
+  });
+  fracture_candidates_ = (pair_breaks | wall_breaks) != 0;
 
   // Observables in particle order: the same sum whatever the thread count.
   WallForces sums;
@@ -475,17 +461,12 @@ void DemSystem::step(double dt_s) {
   Particles& p = particles_;
   const double zeta = material_.local_damping;
   const long n = static_cast<long>(p.size());
-  double max_drift_sq = 0.0;
   // The drag's exact decay over one step; without drag the velocities are not touched.
   const double kept = settling_drag_per_s_ > 0.0 ? std::exp(-settling_drag_per_s_ * dt_s) : 1.0;
   const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
-  move_shares_.prepare(step_threads_);
-  share_seconds_.assign(static_cast<std::size_t>(step_threads_), 0.0);
-#pragma omp parallel num_threads(step_threads_) reduction(max : max_drift_sq)
-  {
-    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
-    const auto [first, last] = move_shares_.share(thread, threads, n);
-    const double started = omp_get_wtime();
+  const auto larger = [](double a, double b) { return std::max(a, b); };
+  const double max_drift_sq = move_loop_.run(step_threads_, n, 0.0, larger, [&](long first, long last) {
+    double largest_sq = 0.0;
     for (long li = first; li < last; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
       const double inverse_mass = 1.0 / p.mass[i];
@@ -498,12 +479,10 @@ void DemSystem::step(double dt_s) {
       p.y[i] += dt_s * p.vy[i];
       p.z[i] += dt_s * p.vz[i];
       const double ddx = p.x[i] - x_at_build_[i], ddy = p.y[i] - y_at_build_[i], ddz = p.z[i] - z_at_build_[i];
-      max_drift_sq = std::max(max_drift_sq, ddx * ddx + ddy * ddy + ddz * ddz);
+      largest_sq = std::max(largest_sq, ddx * ddx + ddy * ddy + ddz * ddz);
     }
-    share_seconds_[static_cast<std::size_t>(thread)] = omp_get_wtime() - started;
-    if (thread == 0) threads_that_ran_ = threads;
-  }
-  if (threads_that_ran_ == step_threads_) move_shares_.took(share_seconds_, n);
+    return largest_sq;
+  });
   if (mould_.head_present) mould_.head_z_m += dt_s * mould_.head_velocity_m_per_s;
   time_s_ += dt_s;
   ++steps_;

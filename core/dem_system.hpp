@@ -20,7 +20,7 @@
 #include "core/cell_grid.hpp"
 #include "core/contact_pair.hpp"
 #include "core/hertz_mindlin_law.hpp"
-#include "core/range_balancer.hpp"
+#include "core/balanced_shares.hpp"
 #include "core/spatial_order.hpp"
 #include "core/mould.hpp"
 #include "core/normal_law.hpp"
@@ -208,14 +208,13 @@ class DemSystem {
   // over pairs (each particle's incidence, fractures, energies) before the engine kept its own.
   std::vector<std::uint32_t> pairs_in_caller_order_;
   // The step's three loops split their range into one contiguous share a thread, sized by what
-  // the shares cost last step (range_balancer.hpp): with the particles in spatial order a share is
+  // the shares cost last step (balanced_shares.hpp): with the particles in spatial order a share is
   // a region, so each thread's particles, pairs and forces stay in its core's cache. Chunks handed
   // out as threads came free (OpenMP's dynamic schedule) moved every cache line between the cores
   // each step: 2 threads ran at x1.03 of one on the D packing. A core slowed by another process is
   // the thread tuner's (thread_tuner.hpp).
-  RangeBalancer pair_shares_, particle_shares_, move_shares_;
-  std::vector<double> share_seconds_;  // each thread's time on its share of the loop just run
-  int threads_that_ran_ = 1;
+  BalancedLoop<int> pair_loop_, particle_loop_;  // each returns whether a contact reached its F_C
+  BalancedLoop<double> move_loop_;               // returns the largest squared drift since the build
   MaterialParameters material_;
   ThreadTuner thread_tuner_;
   bool adaptive_threads_ = true;
