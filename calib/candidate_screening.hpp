@@ -5,6 +5,12 @@
 // move both ways), the sensitivity to the fitted base parameters likewise, and Rao's score statistic
 // with the base directions projected out (calib/score_test.hpp); p-values Holm-adjusted across the
 // candidates. Every run goes through the objective, so recorded runs are reused.
+//
+// Why central, and never forward from the fit's own runs (which would halve a dense screening's
+// runs): such a difference carries the fit's seed noise, which is the noise of the residual it is
+// dotted with, so the score is biased upwards under the null. Tried on the planted test of
+// test_candidate_screening.cpp (2026-12-21): every statistic rose, max_fractures 4.4 -> 13.0, the
+// compliance error (whose own derivative did not change) 3.7 -> 13.6, beta 1.9 -> 10.4.
 
 #include <functional>
 #include <string>
