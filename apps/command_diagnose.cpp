@@ -146,6 +146,14 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     else
       md << fixed(100.0 * c.test.absorbed_share, 3) << " % | " << fixed(c.test.step) << " +- " << fixed(c.test.step_stderr) << " |\n";
   }
+  std::vector<std::string> left_out;
+  for (const std::string& l : d.screening.base_seeds_left_out) left_out.push_back("the base direction of " + l);
+  for (const CandidateScore& c : d.screening.scores)
+    for (const std::string& l : c.seeds_left_out) left_out.push_back(c.candidate.label() + ": " + l);
+  if (!left_out.empty()) {
+    md << "\nDerivatives taken from the seed pairs that ran at both of their points, a run of these having failed:\n\n";
+    for (const std::string& l : left_out) md << "- " << l << "\n";
+  }
   md << "\n## Refitted candidates and their confirmation\n\n";
   if (d.confirmations.empty()) md << "None refitted: no candidate's score raises an alarm.\n";
   if (!d.still_alarmed.empty())

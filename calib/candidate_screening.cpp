@@ -27,13 +27,29 @@ std::pair<ModelParameters, ModelParameters> difference_points(const ModelParamet
 
 using Landed = std::function<void(const SeedRuns&)>;
 
-Eigen::VectorXd sensitivity(JointObjective& objective, const ModelParameters& at, const std::string& name, double step, int& points,
-                            const Landed& landed) {
+struct Sensitivity {
+  Eigen::VectorXd values;
+  std::vector<std::string> seeds_left_out;  // pairs whose run failed at one of the two points
+};
+
+// From every seed pair when all ran; when one failed (recorded so), from the pairs that ran at both
+// points, so that one seed's rate check does not cost the candidate its screening.
+Sensitivity sensitivity(JointObjective& objective, const ModelParameters& at, const std::string& name, double step, int& points,
+                        const Landed& landed) {
   const auto [plus, minus] = difference_points(at, name, step);
-  const Eigen::VectorXd rp = as_vector(objective.evaluate(plus, landed).residuals);
-  const Eigen::VectorXd rm = as_vector(objective.evaluate(minus, landed).residuals);
+  const double distance = plus.value(name) - minus.value(name);
+  Sensitivity out;
+  try {
+    const Eigen::VectorXd rp = as_vector(objective.evaluate(plus, landed).residuals);
+    const Eigen::VectorXd rm = as_vector(objective.evaluate(minus, landed).residuals);
+    out.values = (rp - rm) / distance;
+  } catch (const std::runtime_error&) {
+    const JointObjective::PairedDifference d = objective.difference_over_completed_pairs(plus, minus, landed);
+    out.values = Eigen::Map<const Eigen::VectorXd>(d.values.data(), static_cast<Eigen::Index>(d.values.size())) / distance;
+    out.seeds_left_out = d.dropped;
+  }
   points += 2;
-  return (rp - rm) / (plus.value(name) - minus.value(name));
+  return out;
 }
 
 // An instrument's parameter moves the record, not the runs: the fit's runs read twice.
@@ -103,11 +119,13 @@ nlohmann::ordered_json Screening::to_json() const {
                     {"parameter", s.candidate.parameter}, {"step", s.candidate.step}, {"statistic", s.test.statistic},
                     {"p_value", s.test.p_value}, {"p_holm", s.p_holm}, {"flagged", s.flagged()},
                     {"absorbed_share", s.test.absorbed_share}, {"one_step_change", s.test.step}, {"one_step_stderr", s.test.step_stderr},
-                    {"not_screened", s.not_screened.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.not_screened)}});
+                    {"not_screened", s.not_screened.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.not_screened)},
+                    {"seeds_left_out", s.seeds_left_out}});
   return {{"rule", "Rao's score statistic LM = (s_perp . r)^2 / |s_perp|^2, s the residuals' sensitivity to the candidate's parameter at "
                    "its base value with the fitted parameters' directions projected out; chi-square 1 under the base model; Holm across "
                    "the candidates; flagged when the adjusted p < 0.05"},
           {"base_points", base_points},
+          {"base_seeds_left_out", base_seeds_left_out},
           {"candidate_points", candidate_points},
           {"candidates", rows}};
 }
@@ -125,22 +143,30 @@ Screening screen_candidates(JointObjective& objective, const ModelParameters& fi
   Eigen::MatrixXd J(r.size(), static_cast<Eigen::Index>(fitted.size()));
   for (std::size_t i = 0; i < fitted.size(); ++i) {
     const double h = jacobian_step(fit.value(fitted[i]), default_bounds(fitted[i]), jacobian_step_relative);
-    J.col(static_cast<Eigen::Index>(i)) = sensitivity(objective, fit, fitted[i], h, out.base_points, landed);
+    const Sensitivity d = sensitivity(objective, fit, fitted[i], h, out.base_points, landed);
+    J.col(static_cast<Eigen::Index>(i)) = d.values;
+    for (const std::string& left : d.seeds_left_out) out.base_seeds_left_out.push_back(fitted[i] + ": " + left);
   }
   std::vector<double> p;
   for (const Candidate& c : candidates) {
     Eigen::VectorXd s = Eigen::VectorXd::Zero(r.size());
     std::string not_screened;
+    std::vector<std::string> seeds_left_out;
     try {
-      s = c.role == "instrument" ? reading_sensitivity(objective, fit, c, landed)
-                                 : sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed);
-    } catch (const std::runtime_error& failed) {  // a recorded failure of one of its runs
+      if (c.role == "instrument") {
+        s = reading_sensitivity(objective, fit, c, landed);
+      } else {
+        Sensitivity d = sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed);
+        s = d.values;
+        seeds_left_out = std::move(d.seeds_left_out);
+      }
+    } catch (const std::runtime_error& failed) {  // fewer than two seed pairs ran at both of its points
       not_screened = failed.what();
     }
     // A parameter that moves no residual by more than round-off over its step is not seen at all
     // (a fragment rule when the sieves are not among the residuals).
     if (s.norm() * c.step < 1e-9) s.setZero();
-    CandidateScore score{c, score_test(r, J, s), s, not_screened};
+    CandidateScore score{c, score_test(r, J, s), s, not_screened, seeds_left_out};
     p.push_back(score.test.p_value);
     out.scores.push_back(score);
   }

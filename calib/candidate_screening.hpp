@@ -50,9 +50,12 @@ struct CandidateScore {
   Candidate candidate;
   ScoreTest test;
   Eigen::VectorXd sensitivity;  // d residuals / d parameter, before the projection
-  // Why the candidate could not be screened (a run of its points failed, e.g. not quasi-static):
-  // it then scores nothing and says so, and the other candidates are screened as ever.
+  // Why the candidate could not be screened (fewer than two seed pairs ran at both of its points,
+  // e.g. not quasi-static): it then scores nothing and says so, and the others are screened as ever.
   std::string not_screened;
+  // Seed pairs left out of its derivative, each with why (a run of one of its points failed): the
+  // derivative is then the other pairs'. Empty when every pair ran.
+  std::vector<std::string> seeds_left_out;
   double p_holm = 1.0;
   bool flagged() const { return p_holm < 0.05; }
 };
@@ -60,6 +63,7 @@ struct CandidateScore {
 struct Screening {
   std::vector<CandidateScore> scores;  // in the order of the candidates
   int base_points = 0, candidate_points = 0;  // parameter points evaluated (each K seeds per experiment)
+  std::vector<std::string> base_seeds_left_out;  // the fitted parameters' derivatives' (as a candidate's)
   Eigen::VectorXd residuals;                   // at the fit
   Eigen::MatrixXd base_directions;             // d residuals / d fitted parameters
   std::vector<std::string> residual_names;

@@ -234,7 +234,8 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   out.screening = screen_candidates(objective, fit.parameters, fit.fitted, candidates, spec.jacobian_step_relative, landed);
   for (const CandidateScore& c : out.screening.scores)
     say("  " + c.candidate.label() + (c.not_screened.empty() ? "" : ": not screened (" + c.not_screened + ")") + ": LM " + number_text(std::round(c.test.statistic * 100) / 100) + ", p " +
-        number_text(std::round(c.test.p_value * 1000) / 1000));
+        number_text(std::round(c.test.p_value * 1000) / 1000) +
+        (c.seeds_left_out.empty() ? "" : " (" + std::to_string(c.seeds_left_out.size()) + " seed pair(s) left out of its derivative: a run failed)"));
   out.alarms = alarm_family(out.signatures, out.screening);
   std::vector<std::size_t> queue = alarmed_candidates(out.screening, out.alarms);
 

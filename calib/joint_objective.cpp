@@ -1,5 +1,7 @@
 #include "calib/joint_objective.hpp"
 
+#include <stdexcept>
+
 #include "calib/instrument_reading.hpp"
 
 namespace ugm {
@@ -37,6 +39,35 @@ const JointObjective::Point& JointObjective::evaluate(const ModelParameters& p, 
     out.runs.push_back(std::move(runs));
   }
   return memo_.emplace(key, std::move(out)).first->second;
+}
+
+JointObjective::PairedDifference JointObjective::difference_over_completed_pairs(const ModelParameters& a, const ModelParameters& b,
+                                                                                 const std::function<void(const SeedRuns&)>& landed) {
+  PairedDifference out;
+  const std::vector<SeedPair> pairs = fit_seed_pairs(seeds_);
+  for (std::size_t e = 0; e < experiments_.size(); ++e) {
+    std::vector<RunResult> at_a, at_b;
+    std::string first_failure;
+    for (const SeedPair& pair : pairs) {
+      try {
+        SeedRuns ra = simulate_seed_pairs(database_, experiments_[e], a, {pair}, run_, parallel_seeds_);
+        if (landed) landed(ra);
+        SeedRuns rb = simulate_seed_pairs(database_, experiments_[e], b, {pair}, run_, parallel_seeds_);
+        if (landed) landed(rb);
+        at_a.push_back(std::move(ra.runs.front()));
+        at_b.push_back(std::move(rb.runs.front()));
+      } catch (const std::runtime_error& failed) {  // recorded as failed in the database
+        const std::string why = experiments_[e].id + ", seed pair (" + std::to_string(pair.packing) + ", " + std::to_string(pair.strength) + "): " + failed.what();
+        if (first_failure.empty()) first_failure = why;
+        out.dropped.push_back(why);
+      }
+    }
+    if (at_a.size() < 2)
+      throw std::runtime_error(std::to_string(at_a.size()) + " of " + std::to_string(pairs.size()) + " seed pairs ran at both points (" + first_failure + ")");
+    const Residuals ahead = residuals(targets_[e], objective_, at_a), behind = residuals(targets_[e], objective_, at_b);
+    for (std::size_t k = 0; k < ahead.values.size(); ++k) out.values.push_back(ahead.values[k] - behind.values[k]);
+  }
+  return out;
 }
 
 }  // namespace ugm

@@ -34,6 +34,17 @@ class JointObjective {
   // `landed` hears of each experiment's runs when they were not yet memoised (to link them to a study).
   const Point& evaluate(const ModelParameters& p, const std::function<void(const SeedRuns&)>& landed = {}, bool pool_seed_scatter = false);
 
+  // The residuals at `a` minus those at `b` over, per experiment, the seed pairs whose runs are done
+  // at both points, each pair asked for alone: when one pair's run fails (the rate check), a
+  // derivative is taken from the others, their common random numbers kept, instead of being lost.
+  // `dropped` names each pair left out and why. Throws when an experiment keeps fewer than two.
+  struct PairedDifference {
+    std::vector<double> values;
+    std::vector<std::string> dropped;
+  };
+  PairedDifference difference_over_completed_pairs(const ModelParameters& a, const ModelParameters& b,
+                                                   const std::function<void(const SeedRuns&)>& landed = {});
+
   // The same objective over the record read by another instrument (an instrument candidate of the
   // diagnosis): new targets, an empty memo; every run it asks for is the same simulation as before.
   JointObjective read_as(const ModelParameters& reading) const {

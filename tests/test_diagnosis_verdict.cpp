@@ -20,7 +20,7 @@ ugm::Screening screening_of(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, 
   out.base_directions = J;
   std::vector<double> p;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    ugm::CandidateScore c{{"weakening", "v" + std::to_string(i), "p" + std::to_string(i), 0.1}, ugm::score_test(r, J, s[i]), s[i], ""};
+    ugm::CandidateScore c{{"weakening", "v" + std::to_string(i), "p" + std::to_string(i), 0.1}, ugm::score_test(r, J, s[i]), s[i], "", {}};
     p.push_back(c.test.p_value);
     out.scores.push_back(c);
   }
