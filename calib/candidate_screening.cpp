@@ -13,8 +13,17 @@ namespace {
 
 Eigen::VectorXd as_vector(const Residuals& r) { return Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size())); }
 
-// The two points of a derivative in one parameter: central where both sides are valid, else one-sided.
-std::pair<ModelParameters, ModelParameters> difference_points(const ModelParameters& at, const std::string& name, double step) {
+// The two points of a derivative in one parameter and the distance between them: central where both
+// sides are valid, else one-sided. `base_model`, when given, stands for a point whose parameter is at
+// its base value: a candidate's variant there is the base model bit for bit (the variants' base-value
+// property), so its runs are the fit's own and need not be simulated under another name (the one-sided
+// max_fractures and next_sieve_share save a point each).
+struct DifferencePoints {
+  ModelParameters ahead, behind;
+  double distance = 0.0;
+};
+
+DifferencePoints difference_points(const ModelParameters& at, const std::string& name, double step, const ModelParameters* base_model = nullptr) {
   const ParameterDeclaration* d = builtin_model_registry().find_parameter(name);
   const double value = at.value(name);
   ModelParameters plus = at, minus = at;
@@ -22,7 +31,9 @@ std::pair<ModelParameters, ModelParameters> difference_points(const ModelParamet
   if (!up && !down) throw std::invalid_argument("screening: " + name + " = " + std::to_string(value) + " cannot move by " + std::to_string(step));
   plus.set(name, up ? value + step : value);
   minus.set(name, down ? value - step : value);
-  return {plus, minus};
+  const double distance = plus.value(name) - minus.value(name);
+  auto base_or = [&](const ModelParameters& p) { return base_model && p.value(name) == d->default_value ? *base_model : p; };
+  return {base_or(plus), base_or(minus), distance};
 }
 
 using Landed = std::function<void(const SeedRuns&)>;
@@ -35,9 +46,8 @@ struct Sensitivity {
 // From every seed pair when all ran; when one failed (recorded so), from the pairs that ran at both
 // points, so that one seed's rate check does not cost the candidate its screening.
 Sensitivity sensitivity(JointObjective& objective, const ModelParameters& at, const std::string& name, double step, int& points,
-                        const Landed& landed) {
-  const auto [plus, minus] = difference_points(at, name, step);
-  const double distance = plus.value(name) - minus.value(name);
+                        const Landed& landed, const ModelParameters* base_model = nullptr) {
+  const auto [plus, minus, distance] = difference_points(at, name, step, base_model);
   Sensitivity out;
   try {
     const Eigen::VectorXd rp = as_vector(objective.evaluate(plus, landed).residuals);
@@ -52,13 +62,17 @@ Sensitivity sensitivity(JointObjective& objective, const ModelParameters& at, co
   return out;
 }
 
+// A variant's own parameter at its base value is the fit's model; a base parameter (mu_wall) is the
+// fit's own already.
+const ModelParameters* variant_base(const ModelParameters& fit, const Candidate& c) { return c.role == "contact" ? nullptr : &fit; }
+
 // An instrument's parameter moves the record, not the runs: the fit's runs read twice.
 Eigen::VectorXd reading_sensitivity(const JointObjective& objective, const ModelParameters& fit, const Candidate& c, const Landed& landed) {
-  const auto [plus, minus] = difference_points(with_candidate_variant(fit, c), c.parameter, c.step);
+  const auto [plus, minus, distance] = difference_points(with_candidate_variant(fit, c), c.parameter, c.step);
   JointObjective read_plus = objective.read_as(plus), read_minus = objective.read_as(minus);
   const Eigen::VectorXd rp = as_vector(read_plus.evaluate(fit, landed, true).residuals);
   const Eigen::VectorXd rm = as_vector(read_minus.evaluate(fit, landed, true).residuals);
-  return (rp - rm) / (plus.value(c.parameter) - minus.value(c.parameter));
+  return (rp - rm) / distance;
 }
 
 }  // namespace
@@ -101,14 +115,14 @@ bool is_whole_number_parameter(const std::string& name) { return name == "max_fr
 std::vector<ModelParameters> screening_points(const ModelParameters& fit, const std::vector<std::string>& fitted,
                                               const std::vector<Candidate>& candidates, double jacobian_step_relative) {
   std::vector<ModelParameters> points{fit};
-  auto add_pair = [&](const ModelParameters& at, const std::string& name, double step) {
-    const auto [plus, minus] = difference_points(at, name, step);
+  auto add_pair = [&](const ModelParameters& at, const std::string& name, double step, const ModelParameters* base_model) {
+    const auto [plus, minus, distance] = difference_points(at, name, step, base_model);
     points.push_back(plus);
     points.push_back(minus);
   };
-  for (const std::string& name : fitted) add_pair(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative));
+  for (const std::string& name : fitted) add_pair(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative), nullptr);
   for (const Candidate& c : candidates)
-    if (c.role != "instrument") add_pair(with_candidate_variant(fit, c), c.parameter, c.step);
+    if (c.role != "instrument") add_pair(with_candidate_variant(fit, c), c.parameter, c.step, variant_base(fit, c));
   return points;
 }
 
@@ -156,7 +170,7 @@ Screening screen_candidates(JointObjective& objective, const ModelParameters& fi
       if (c.role == "instrument") {
         s = reading_sensitivity(objective, fit, c, landed);
       } else {
-        Sensitivity d = sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed);
+        Sensitivity d = sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed, variant_base(fit, c));
         s = d.values;
         seeds_left_out = std::move(d.seeds_left_out);
       }

@@ -113,7 +113,7 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   const int K = seeds_of(fit, spec);
   std::vector<ModelParameters> points = screening_points(fit.parameters, fit.fitted, chosen_candidates(fit, spec), spec.jacobian_step_relative);
   for (const ParameterShift& s : shift_steps(fit, spec.propagate)) points.push_back(shifted(fit.parameters, s));
-  std::set<std::vector<double>> distinct;
+  std::set<MemoKey> distinct;
   std::vector<ModelParameters> unique;
   for (const ModelParameters& p : points)
     if (distinct.insert(memo_key(p)).second) unique.push_back(p);

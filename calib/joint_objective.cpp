@@ -3,13 +3,15 @@
 #include <stdexcept>
 
 #include "calib/instrument_reading.hpp"
+#include "core/model_registry.hpp"
 
 namespace ugm {
 
-std::vector<double> memo_key(const ModelParameters& p) {
-  std::vector<double> key;
-  for (const auto& d : p.declarations()) key.push_back(p.value(d.name));
-  key.push_back(p.breakage ? 1.0 : 0.0);
+MemoKey memo_key(const ModelParameters& p) {
+  MemoKey key;
+  for (ModelRole role : all_model_roles) key.first.push_back(p.variant_of(role));
+  for (const auto& d : p.declarations()) key.second.push_back(p.value(d.name));
+  key.second.push_back(p.breakage ? 1.0 : 0.0);
   return key;
 }
 
@@ -22,7 +24,7 @@ JointObjective::JointObjective(RunPlace database, const std::vector<Experiment>&
 
 const JointObjective::Point& JointObjective::evaluate(const ModelParameters& p, const std::function<void(const SeedRuns&)>& landed,
                                                       bool pool_seed_scatter) {
-  const std::vector<double> key = memo_key(p);
+  const MemoKey key = memo_key(p);
   if (auto it = memo_.find(key); it != memo_.end()) return it->second;
   const bool joint = experiments_.size() > 1;
   Point out;

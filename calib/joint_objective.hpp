@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "calib/objective.hpp"
@@ -16,6 +17,8 @@
 #include "io/simulation.hpp"
 
 namespace ugm {
+
+using MemoKey = std::pair<std::vector<std::string>, std::vector<double>>;
 
 class JointObjective {
  public:
@@ -64,10 +67,12 @@ class JointObjective {
   int seeds_;
   RunOptions run_;
   int parallel_seeds_;
-  std::map<std::vector<double>, Point> memo_;
+  std::map<MemoKey, Point> memo_;
 };
 
-// A point's identity for the memo: every declared parameter's value and whether contacts may fail.
-std::vector<double> memo_key(const ModelParameters& p);
+// A point's identity for the memo: its variant of every role, every declared parameter's value and
+// whether contacts may fail. (The values alone confused variants whose own parameters had equal
+// values: size-exponent alpha 0.5 and size-dependent beta 0.5.)
+MemoKey memo_key(const ModelParameters& p);
 
 }  // namespace ugm

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <set>
 
 #include "calib/candidate_screening.hpp"
 #include "calib/synthetic_lab.hpp"
@@ -34,6 +35,18 @@ TEST_CASE("the builtin candidates: each variant's own parameter, the instrument'
   for (const ugm::Candidate& c : all)
     if (c.role != "instrument") simulated += 2;
   CHECK(points.size() == 1 + 2 + simulated);
+  // The one-sided candidates whose second point is their base value (max_fractures 1, the share 1
+  // to the next sieve) take it from the fit's own runs: two points fewer to simulate.
+  std::set<ugm::MemoKey> distinct;
+  for (const ugm::ModelParameters& p : points) distinct.insert(ugm::memo_key(p));
+  CHECK(distinct.size() == points.size() - 2);
+  // Two variants whose own parameters hold equal values are different points.
+  ugm::ModelParameters alpha_half = base, beta_half = base;
+  for (const ugm::Candidate& c : all) {
+    if (c.parameter == "alpha") (alpha_half = ugm::with_candidate_variant(base, c)).set("alpha", 0.5);
+    if (c.parameter == "beta") (beta_half = ugm::with_candidate_variant(base, c)).set("beta", 0.5);
+  }
+  CHECK(ugm::memo_key(alpha_half) != ugm::memo_key(beta_half));
   const auto with_mu_wall_fitted = ugm::builtin_candidates(base, {"E_GPa", "mu_wall"});
   CHECK(std::none_of(with_mu_wall_fitted.begin(), with_mu_wall_fitted.end(), [](const ugm::Candidate& c) { return c.parameter == "mu_wall"; }));
 }
