@@ -19,6 +19,7 @@ add_library(ugm_calib
   fit_file.cpp
   score_test.cpp
   misfit_signature.cpp
+  resieved_run.cpp
   candidate_screening.cpp
   held_out_misfit.cpp
   diagnosis_verdict.cpp

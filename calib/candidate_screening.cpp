@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "calib/calibration.hpp"
+#include "calib/resieved_run.hpp"
 #include "core/model_registry.hpp"
 
 namespace ugm {
@@ -75,7 +76,33 @@ Eigen::VectorXd reading_sensitivity(const JointObjective& objective, const Model
   return (rp - rm) / distance;
 }
 
+// A fragment rule moves the sieve analysis, not the runs: the fit's runs re-sieved at both points
+// (resieved_run.hpp), at no cost. A run that cannot be re-sieved throws (the candidate is then not
+// screened, and says why).
+Eigen::VectorXd resieved_sensitivity(JointObjective& objective, const ModelParameters& fit, const Candidate& c, const Landed& landed) {
+  const auto [plus, minus, distance] = difference_points(with_candidate_variant(fit, c), c.parameter, c.step);
+  const JointObjective::Point& at_fit = objective.evaluate(fit, landed);
+  std::vector<double> ahead_values, behind_values;
+  for (std::size_t e = 0; e < at_fit.runs.size(); ++e) {
+    const Experiment& experiment = objective.experiments()[e];
+    std::vector<RunResult> ahead, behind;
+    for (const RunResult& run : at_fit.runs[e].runs) {
+      ahead.push_back(resieved(experiment, run, plus));
+      behind.push_back(resieved(experiment, run, minus));
+    }
+    const Residuals ra = residuals(objective.targets()[e], objective.objective(), ahead);
+    const Residuals rb = residuals(objective.targets()[e], objective.objective(), behind);
+    ahead_values.insert(ahead_values.end(), ra.values.begin(), ra.values.end());
+    behind_values.insert(behind_values.end(), rb.values.begin(), rb.values.end());
+  }
+  const Eigen::Map<const Eigen::VectorXd> ra(ahead_values.data(), static_cast<Eigen::Index>(ahead_values.size()));
+  const Eigen::Map<const Eigen::VectorXd> rb(behind_values.data(), static_cast<Eigen::Index>(behind_values.size()));
+  return (ra - rb) / distance;
+}
+
 }  // namespace
+
+bool is_simulated_candidate(const Candidate& c) { return c.role != "instrument" && c.role != "fragments"; }
 
 std::string Candidate::label() const { return role + " " + variant + ": " + parameter; }
 
@@ -122,7 +149,7 @@ std::vector<ModelParameters> screening_points(const ModelParameters& fit, const 
   };
   for (const std::string& name : fitted) add_pair(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative), nullptr);
   for (const Candidate& c : candidates)
-    if (c.role != "instrument") add_pair(with_candidate_variant(fit, c), c.parameter, c.step, variant_base(fit, c));
+    if (is_simulated_candidate(c)) add_pair(with_candidate_variant(fit, c), c.parameter, c.step, variant_base(fit, c));
   return points;
 }
 
@@ -169,6 +196,8 @@ Screening screen_candidates(JointObjective& objective, const ModelParameters& fi
     try {
       if (c.role == "instrument") {
         s = reading_sensitivity(objective, fit, c, landed);
+      } else if (c.role == "fragments") {
+        s = resieved_sensitivity(objective, fit, c, landed);
       } else {
         Sensitivity d = sensitivity(objective, with_candidate_variant(fit, c), c.parameter, c.step, out.candidate_points, landed, variant_base(fit, c));
         s = d.values;

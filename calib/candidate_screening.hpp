@@ -33,13 +33,17 @@ struct Candidate {
 // Each variant's own parameters, and the base parameters that are not fitted and could be (mu_wall),
 // with a step of 5 % of the parameter's search range (1 for a whole number, towards the inside at a
 // physical bound). An instrument's parameters change the record, not the simulation: they are
-// screened by re-reading the record at the fit's runs, which costs no simulation.
+// screened by re-reading the record at the fit's runs; a fragment rule changes the sieve analysis
+// only, and is screened by re-sieving the fit's runs: neither costs a simulation.
 std::vector<Candidate> builtin_candidates(const ModelParameters& fit, const std::vector<std::string>& fitted);
 
 // The fit's model with the candidate's variant chosen, its parameter at its base value: the fit's
 // model bit for bit (the variants' base-value property).
 ModelParameters with_candidate_variant(const ModelParameters& fit, const Candidate& candidate);
 bool is_whole_number_parameter(const std::string& name);  // max_fractures: a count
+// Whether screening the candidate simulates: an instrument's parameter re-reads the record and a
+// fragment rule re-sieves the recorded fractures (resieved_run.hpp), neither costing a run.
+bool is_simulated_candidate(const Candidate& candidate);
 
 // Every parameter point the screening simulates (the fit first), so a diagnosis can count the runs
 // and what is already recorded before it starts.

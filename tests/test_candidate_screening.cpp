@@ -33,13 +33,14 @@ TEST_CASE("the builtin candidates: each variant's own parameter, the instrument'
   const std::vector<ugm::ModelParameters> points = ugm::screening_points(base, {"E_GPa"}, all);
   std::size_t simulated = 0;
   for (const ugm::Candidate& c : all)
-    if (c.role != "instrument") simulated += 2;
+    if (ugm::is_simulated_candidate(c)) simulated += 2;
+  CHECK(simulated == 2 * 4);  // alpha, beta, max_fractures, mu_wall; not the instrument nor the fragment rule
   CHECK(points.size() == 1 + 2 + simulated);
-  // The one-sided candidates whose second point is their base value (max_fractures 1, the share 1
-  // to the next sieve) take it from the fit's own runs: two points fewer to simulate.
+  // A one-sided candidate whose second point is its base value (max_fractures 1) takes it from the
+  // fit's own runs: a point fewer to simulate.
   std::set<ugm::MemoKey> distinct;
   for (const ugm::ModelParameters& p : points) distinct.insert(ugm::memo_key(p));
-  CHECK(distinct.size() == points.size() - 2);
+  CHECK(distinct.size() == points.size() - 1);
   // Two variants whose own parameters hold equal values are different points.
   ugm::ModelParameters alpha_half = base, beta_half = base;
   for (const ugm::Candidate& c : all) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "calib/resieved_run.hpp"
 #include "core/model_registry.hpp"
 #include "core/repeated_weakening.hpp"
 #include "tests/variant_checks.hpp"
@@ -67,4 +68,10 @@ TEST_CASE("repeated weakening on a crushing mini experiment: bit-identical and k
                           << " particles; compression at Pmax " << a.compression.compression_at_peak_m << " / " << c.compression.compression_at_peak_m);
   CHECK(c.fractures.size() > c.n_fractured);  // some broke again
   CHECK(c.compression.compression_at_peak_m > a.compression.compression_at_peak_m);
+  // Its fracture records, counted per particle, reproduce its sieve analysis (re-sieving checks
+  // that before it answers), so a fragment rule can be screened on a repeated-fracture run too.
+  ugm::ModelParameters split_rule = thrice;
+  split_rule.fragments = "split";
+  split_rule.set("next_sieve_share", 0.5);
+  CHECK_NOTHROW(ugm::resieved(mini.experiment, c, split_rule));
 }

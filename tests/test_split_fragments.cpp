@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <numeric>
 
+#include "calib/resieved_run.hpp"
 #include "core/model_registry.hpp"
 #include "io/simulation.hpp"
 #include "core/split_fragments.hpp"
@@ -66,4 +67,32 @@ TEST_CASE("split fragments on a crushing mini experiment: the base at f 1, fines
   REQUIRE(moved > 0.0);
   CHECK(c.retained_after_percent[next] - c.retained_before_percent[next] == Approx(0.4 * moved));
   CHECK(c.retained_after_percent.front() > a.retained_after_percent.front());  // fines in the pan
+}
+
+TEST_CASE("a recorded run re-sieved under another fragment rule is the run simulated with it", "[fragments][variants][simulation][diagnosis]") {
+  const ugm::test::MiniCrush mini = ugm::test::mini_crush("resieved_run", 2, 3);
+  ugm::ModelParameters base;
+  base.set("sigma_w_MPa", 200.0);
+  ugm::ModelParameters split = base;
+  split.fragments = "split";
+  split.set("next_sieve_share", 0.4);
+  const ugm::RunResult a = ugm::simulate(mini.experiment, base, mini.options);
+  const ugm::RunResult c = ugm::simulate(mini.experiment, split, mini.options);
+  REQUIRE(a.n_fractured > 0);
+  const ugm::RunResult resieved = ugm::resieved(mini.experiment, a, split);
+  REQUIRE(resieved.retained_after_percent.size() == c.retained_after_percent.size());
+  for (std::size_t k = 0; k < c.retained_after_percent.size(); ++k)
+    CHECK(resieved.retained_after_percent[k] == Approx(c.retained_after_percent[k]).margin(1e-9));
+  CHECK(resieved.bg_percent == Approx(c.bg_percent).margin(1e-9));
+  CHECK(resieved.parameters.fragments == "split");
+  CHECK(resieved.parameters.value("next_sieve_share") == 0.4);
+  // And back: the split run re-sieved by the base rule is the base run's analysis.
+  const ugm::RunResult back = ugm::resieved(mini.experiment, c, base);
+  for (std::size_t k = 0; k < a.retained_after_percent.size(); ++k)
+    CHECK(back.retained_after_percent[k] == Approx(a.retained_after_percent[k]).margin(1e-9));
+
+  // A record its own rule does not reproduce (here: an after-test analysis changed) is refused.
+  ugm::RunResult tampered = a;
+  tampered.retained_after_percent.back() += 0.5;
+  CHECK_THROWS_WITH(ugm::resieved(mini.experiment, tampered, split), Catch::Contains("cannot be re-sieved") && Catch::Contains("packing seed"));
 }
