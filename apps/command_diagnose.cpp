@@ -106,7 +106,7 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
   md << "## How to read it\n\n"
      << "Every test asks whether the simulation misses the measurements by more than the noise: the seed scatter of the mean of K "
         "simulated specimens, the scatter of the mean of the n measured repetitions and, in the signatures, the fit's parameter "
-        "uncertainty carried by +1 se runs. All the tests of this diagnosis form one family (the signature groups of every experiment "
+        "uncertainty carried by the screening's central differences in the fitted parameters (J C J^T). All the tests of this diagnosis form one family (the signature groups of every experiment "
         "and each candidate's score); Holm's step-down keeps the chance of any alarm on data the model could have made at "
      << diagnosis_false_alarm_rate << ". A candidate is named when its score raises an alarm, is refitted with the base parameters on "
         "the calibration set and is a cause only if it then predicts the held-out experiments better than the base fit by more than the "
@@ -286,7 +286,7 @@ void add_diagnose_command(CLI::App& app, RunFarm* farm) {
       ->capture_default_str();
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs per experiment (default: the fit's)");
   cmd->add_option("--refit-max-evals", o->spec.refit_max_evals, "evaluations per extended fit")->capture_default_str();
-  cmd->add_flag("--no-propagate", o->no_propagate, "leave the fit's parameter uncertainty out of the signatures (no +1 se runs)");
+  cmd->add_flag("--no-propagate", o->no_propagate, "leave the fit's parameter uncertainty out of the signatures");
   cmd->add_flag("--plan", o->plan_only, "print the runs and the time it would take, and stop");
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();

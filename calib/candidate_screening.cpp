@@ -102,6 +102,11 @@ Eigen::VectorXd resieved_sensitivity(JointObjective& objective, const ModelParam
 
 }  // namespace
 
+std::pair<ModelParameters, ModelParameters> base_direction_points(const ModelParameters& fit, const std::string& name, double jacobian_step_relative) {
+  const auto [plus, minus, distance] = difference_points(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative));
+  return {plus, minus};
+}
+
 bool is_simulated_candidate(const Candidate& c) { return c.role != "instrument" && c.role != "fragments"; }
 
 std::string Candidate::label() const { return role + " " + variant + ": " + parameter; }

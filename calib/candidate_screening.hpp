@@ -50,6 +50,11 @@ bool is_simulated_candidate(const Candidate& candidate);
 std::vector<ModelParameters> screening_points(const ModelParameters& fit, const std::vector<std::string>& fitted,
                                               const std::vector<Candidate>& candidates, double jacobian_step_relative = 0.10);
 
+// The two points of a fitted parameter's derivative in the screening (central, one-sided at a
+// bound), so a diagnosis can carry the fit's uncertainty into its signatures with the same runs.
+std::pair<ModelParameters, ModelParameters> base_direction_points(const ModelParameters& fit, const std::string& name,
+                                                                 double jacobian_step_relative = 0.10);
+
 struct CandidateScore {
   Candidate candidate;
   ScoreTest test;

@@ -45,29 +45,12 @@ std::vector<Candidate> chosen_candidates(const FitRecord& fit, const DiagnosisSp
   return out;
 }
 
-// The signature points: the fit and one +1 se shift per propagated parameter (validation's rule:
-// downwards where +1 se leaves the physical range).
-std::vector<ParameterShift> shift_steps(const FitRecord& fit, bool propagate) {
-  std::vector<ParameterShift> out;
-  if (!propagate) return out;
-  for (std::size_t i = 0; i < fit.uncertainty.names.size(); ++i) {
-    const std::string& name = fit.uncertainty.names[i];
-    ModelParameters shifted = fit.parameters;
-    shifted.set(name, fit.parameters.value(name) + fit.uncertainty.stderrs[i]);
-    try {
-      shifted.validate();
-    } catch (const std::invalid_argument&) {
-      shifted.set(name, fit.parameters.value(name) - fit.uncertainty.stderrs[i]);
-    }
-    out.push_back({name, shifted.value(name) - fit.parameters.value(name), {}});
-  }
-  return out;
-}
-
-ModelParameters shifted(const ModelParameters& p, const ParameterShift& s) {
-  ModelParameters q = p;
-  q.set(s.name, p.value(s.name) + s.step);
-  return q;
+// The parameters whose uncertainty the signatures carry: those of the fit's covariance (empty
+// without propagation). Each is carried by the central difference of the screening's base
+// direction (the delta method, J C J^T), whose two points the screening simulates anyway: no run
+// of its own. (Until 2026-12-21 by a +1 se point each, as `validate` does: two points more.)
+std::vector<std::string> propagated(const FitRecord& fit, bool propagate) {
+  return propagate ? fit.uncertainty.names : std::vector<std::string>{};
 }
 
 }  // namespace
@@ -112,7 +95,11 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
   const int K = seeds_of(fit, spec);
   std::vector<ModelParameters> points = screening_points(fit.parameters, fit.fitted, chosen_candidates(fit, spec), spec.jacobian_step_relative);
-  for (const ParameterShift& s : shift_steps(fit, spec.propagate)) points.push_back(shifted(fit.parameters, s));
+  for (const std::string& name : propagated(fit, spec.propagate)) {  // among the screening's points already
+    const auto [plus, minus] = base_direction_points(fit.parameters, name, spec.jacobian_step_relative);
+    points.push_back(plus);
+    points.push_back(minus);
+  }
   std::set<MemoKey> distinct;
   std::vector<ModelParameters> unique;
   for (const ModelParameters& p : points)
@@ -213,15 +200,18 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         std::to_string(out.runs_simulated) + " runs simulated, " + std::to_string(out.runs_reused) + " reused so far)");
   };
 
-  // 1. Signatures at the fit, with the fit's uncertainty carried by +1 se runs on the same seeds.
+  // 1. Signatures at the fit, with the fit's uncertainty carried by the central differences of the
+  // screening's base directions (the same seeds, the same points).
   point_label("the fit");
   const JointObjective::Point& base = objective.evaluate(fit.parameters, landed, /*pool_seed_scatter=*/true);
-  std::vector<ParameterShift> steps = shift_steps(fit, spec.propagate);
   std::vector<std::vector<ParameterShift>> shifts(experiments.size());
-  for (const ParameterShift& s : steps) {
-    point_label(s.name + " +1 se");
-    const JointObjective::Point& moved = objective.evaluate(shifted(fit.parameters, s), landed);
-    for (std::size_t e = 0; e < experiments.size(); ++e) shifts[e].push_back({s.name, s.step, moved.runs[e].runs});
+  for (const std::string& name : propagated(fit, spec.propagate)) {
+    const auto [plus, minus] = base_direction_points(fit.parameters, name, spec.jacobian_step_relative);
+    point_label(name + " +- its Jacobian step");
+    const JointObjective::Point& ahead = objective.evaluate(plus, landed);
+    const JointObjective::Point& behind = objective.evaluate(minus, landed);
+    for (std::size_t e = 0; e < experiments.size(); ++e)
+      shifts[e].push_back({name, plus.value(name) - minus.value(name), ahead.runs[e].runs, behind.runs[e].runs});
   }
   const Eigen::MatrixXd covariance = spec.propagate ? fit.uncertainty.covariance : Eigen::MatrixXd(0, 0);
   for (std::size_t e = 0; e < experiments.size(); ++e) {

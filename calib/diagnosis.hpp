@@ -26,7 +26,7 @@ struct DiagnosisSpec {
   int seeds = 0;                         // K seed pairs per experiment; 0: the fit's
   int parallel_seeds = 0;
   RunOptions run;
-  bool propagate = true;                 // the fit's parameter uncertainty in the signatures (+1 se runs)
+  bool propagate = true;                 // the fit's parameter uncertainty in the signatures (J C J^T, J the screening's)
   std::vector<std::string> candidates;   // candidate parameters to screen; empty: every builtin one
   // Per extended fit: it starts from one Gauss-Newton step of the base parameters and the candidate
   // from the screening's derivatives; 0 keeps that step (its uncertainty from a Jacobian there).

@@ -94,9 +94,11 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
     const double mean = gsl_stats_mean(sim.data(), 1, sim.size());
     Eigen::VectorXd g = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(shifts.size()));
     for (std::size_t i = 0; i < shifts.size(); ++i) {
-      std::vector<double> moved;
+      std::vector<double> moved, behind;
       for (const RunResult& r : shifts[i].runs) moved.push_back(value(r));
-      g(static_cast<Eigen::Index>(i)) = (gsl_stats_mean(moved.data(), 1, moved.size()) - mean) / shifts[i].step;
+      for (const RunResult& r : shifts[i].behind) behind.push_back(value(r));
+      const double from = behind.empty() ? mean : gsl_stats_mean(behind.data(), 1, behind.size());
+      g(static_cast<Eigen::Index>(i)) = (gsl_stats_mean(moved.data(), 1, moved.size()) - from) / shifts[i].step;
     }
     // One seed has no scatter of its own: a specimen of the model then scatters as the measured ones do.
     const double seed_sd = seed_scatter_known ? gsl_stats_sd(scatter.data(), 1, scatter.size()) : measured_sd;
@@ -131,7 +133,9 @@ MisfitSignature misfit_signature(const Experiment& experiment, const ObjectiveSp
   };
   const Eigen::VectorXd r = whitened_levels(base);
   Eigen::MatrixXd A(static_cast<Eigen::Index>(L), static_cast<Eigen::Index>(shifts.size()));
-  for (std::size_t i = 0; i < shifts.size(); ++i) A.col(static_cast<Eigen::Index>(i)) = (whitened_levels(shifts[i].runs) - r) / shifts[i].step;
+  for (std::size_t i = 0; i < shifts.size(); ++i)
+    A.col(static_cast<Eigen::Index>(i)) =
+        (whitened_levels(shifts[i].runs) - (shifts[i].behind.empty() ? r : whitened_levels(shifts[i].behind))) / shifts[i].step;
   const Eigen::MatrixXd noise = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(L), static_cast<Eigen::Index>(L)) + A * covariance * A.transpose();
   GroupTest curve{"the curve", double(r.transpose() * noise.ldlt().solve(r)), static_cast<int>(L)};
   curve.p_value = gsl_cdf_chisq_Q(curve.statistic, double(curve.dof));

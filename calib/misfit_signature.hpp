@@ -56,10 +56,14 @@ struct MisfitSignature {
 };
 
 // The runs of one parameter moved by `step` (common random numbers: the same seeds as the base).
+// With `behind` given, `runs` and `behind` are the two points of a central difference `step` apart
+// (the diagnosis's, whose screening simulates them anyway); without, `runs` is the base moved by
+// `step` (validation's +1 se point).
 struct ParameterShift {
   std::string name;
   double step = 0.0;
   std::vector<RunResult> runs;
+  std::vector<RunResult> behind;
 };
 
 // base: K runs at the fit; shifts: one per propagated parameter, in the order of `covariance`'s rows

@@ -63,12 +63,18 @@ TEST_CASE("misfit signature: nothing beyond the noise at the truth, the curve wh
   const ugm::SeedRuns shifted = ugm::simulate_seeds(dir / "runs.sqlite", data, stiffer, seeds);
   Eigen::MatrixXd covariance(1, 1);
   covariance << 100.0;
-  const ugm::MisfitSignature uncertain = ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs}}, covariance);
+  const ugm::MisfitSignature uncertain = ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs, {}}}, covariance);
   for (std::size_t i = 0; i < 10; ++i) {
     CHECK(uncertain.observables[i].test.parameter_sd > 0.0);
     CHECK(std::abs(uncertain.observables[i].test.z()) < std::abs(wrong.observables[i].test.z()));
   }
   CHECK(uncertain.groups[0].statistic < wrong.groups[0].statistic);
-  CHECK_THROWS_WITH(ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs}}, Eigen::MatrixXd(2, 2)),
+  // A central difference whose point behind is the base itself is that forward one, to the bit.
+  const ugm::MisfitSignature central =
+      ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs, soft_runs.runs}}, covariance);
+  for (std::size_t i = 0; i < uncertain.observables.size(); ++i)
+    CHECK(central.observables[i].test.parameter_sd == uncertain.observables[i].test.parameter_sd);
+  CHECK(central.groups[0].statistic == uncertain.groups[0].statistic);
+  CHECK_THROWS_WITH(ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs, {}}}, Eigen::MatrixXd(2, 2)),
                     Catch::Contains("1 parameter shifts for a covariance of 2 x 2"));
 }
