@@ -4,7 +4,7 @@ set output 'diagnosis_single_35kN_signature_single_20kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN: no misfit beyond the noise: the curve (chi2 0.364 on 10, p 1), Bg (z^2 0.0673, p 0.8)' noenhanced font 'Sans,8'
+set title 'single_20kN: no misfit beyond the noise: the curve (chi2 0.379 on 10, p 1), Bg (z^2 0.0904, p 0.76)' noenhanced font 'Sans,8'
 set ylabel 'z = (simulated - measured) / noise'
 set style fill solid 0.6
 set boxwidth 0.7

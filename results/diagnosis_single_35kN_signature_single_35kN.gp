@@ -4,7 +4,7 @@ set output 'diagnosis_single_35kN_signature_single_35kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_35kN: no misfit beyond the noise: the curve (chi2 1.77 on 10, p 1), Bg (z^2 0.0112, p 0.92)' noenhanced font 'Sans,8'
+set title 'single_35kN: no misfit beyond the noise: the curve (chi2 1.73 on 10, p 1), Bg (z^2 0.00792, p 0.93)' noenhanced font 'Sans,8'
 set ylabel 'z = (simulated - measured) / noise'
 set style fill solid 0.6
 set boxwidth 0.7
