@@ -18,7 +18,7 @@ Eigen::VectorXd as_vector(const Residuals& r) { return Eigen::Map<const Eigen::V
 // sides are valid, else one-sided. `base_model`, when given, stands for a point whose parameter is at
 // its base value: a candidate's variant there is the base model bit for bit (the variants' base-value
 // property), so its runs are the fit's own and need not be simulated under another name (the one-sided
-// max_fractures and next_sieve_share save a point each).
+// max_fractures saves a point).
 struct DifferencePoints {
   ModelParameters ahead, behind;
   double distance = 0.0;
@@ -63,6 +63,11 @@ Sensitivity sensitivity(JointObjective& objective, const ModelParameters& at, co
   return out;
 }
 
+// A fitted parameter's step: the fit's Jacobian step, so its Jacobian points are reused.
+double base_step(const ModelParameters& fit, const std::string& name, double jacobian_step_relative) {
+  return jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative);
+}
+
 // A variant's own parameter at its base value is the fit's model; a base parameter (mu_wall) is the
 // fit's own already.
 const ModelParameters* variant_base(const ModelParameters& fit, const Candidate& c) { return c.role == "contact" ? nullptr : &fit; }
@@ -103,7 +108,7 @@ Eigen::VectorXd resieved_sensitivity(JointObjective& objective, const ModelParam
 }  // namespace
 
 std::pair<ModelParameters, ModelParameters> base_direction_points(const ModelParameters& fit, const std::string& name, double jacobian_step_relative) {
-  const auto [plus, minus, distance] = difference_points(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative));
+  const auto [plus, minus, distance] = difference_points(fit, name, base_step(fit, name, jacobian_step_relative));
   return {plus, minus};
 }
 
@@ -152,7 +157,7 @@ std::vector<ModelParameters> screening_points(const ModelParameters& fit, const 
     points.push_back(plus);
     points.push_back(minus);
   };
-  for (const std::string& name : fitted) add_pair(fit, name, jacobian_step(fit.value(name), default_bounds(name), jacobian_step_relative), nullptr);
+  for (const std::string& name : fitted) add_pair(fit, name, base_step(fit, name, jacobian_step_relative), nullptr);
   for (const Candidate& c : candidates)
     if (is_simulated_candidate(c)) add_pair(with_candidate_variant(fit, c), c.parameter, c.step, variant_base(fit, c));
   return points;
@@ -188,8 +193,7 @@ Screening screen_candidates(JointObjective& objective, const ModelParameters& fi
   out.base_points = 1;
   Eigen::MatrixXd J(r.size(), static_cast<Eigen::Index>(fitted.size()));
   for (std::size_t i = 0; i < fitted.size(); ++i) {
-    const double h = jacobian_step(fit.value(fitted[i]), default_bounds(fitted[i]), jacobian_step_relative);
-    const Sensitivity d = sensitivity(objective, fit, fitted[i], h, out.base_points, landed);
+    const Sensitivity d = sensitivity(objective, fit, fitted[i], base_step(fit, fitted[i], jacobian_step_relative), out.base_points, landed);
     J.col(static_cast<Eigen::Index>(i)) = d.values;
     for (const std::string& left : d.seeds_left_out) out.base_seeds_left_out.push_back(fitted[i] + ": " + left);
   }
