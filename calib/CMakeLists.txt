@@ -12,6 +12,7 @@ add_library(ugm_calib
   run_queries.cpp
   objective.cpp
   joint_objective.cpp
+  run_pool.cpp
   seed_runs.cpp
   box_search.cpp
   least_squares_search.cpp

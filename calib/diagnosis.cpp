@@ -3,6 +3,7 @@
 #include <gsl/gsl_cdf.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -14,6 +15,7 @@
 #include "calib/instrument_reading.hpp"
 #include "calib/joint_objective.hpp"
 #include "calib/run_database.hpp"
+#include "calib/run_pool.hpp"
 #include "calib/run_queries.hpp"
 #include "core/model_registry.hpp"
 #include "core/number_text.hpp"
@@ -90,10 +92,11 @@ std::string DiagnosisPlan::text() const {
   return line;
 }
 
-DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& given,
-                             const DiagnosisSpec& spec) {
-  const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
-  const int K = seeds_of(fit, spec);
+namespace {
+
+// Every parameter point the signatures and the screening evaluate, each once: known before anything
+// runs, so that their runs go through one queue (run_pool.hpp) and the plan can count them.
+std::vector<ModelParameters> diagnosis_points(const FitRecord& fit, const DiagnosisSpec& spec) {
   std::vector<ModelParameters> points = screening_points(fit.parameters, fit.fitted, chosen_candidates(fit, spec), spec.jacobian_step_relative);
   for (const std::string& name : propagated(fit, spec.propagate)) {  // among the screening's points already
     const auto [plus, minus] = base_direction_points(fit.parameters, name, spec.jacobian_step_relative);
@@ -104,38 +107,54 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   std::vector<ModelParameters> unique;
   for (const ModelParameters& p : points)
     if (distinct.insert(memo_key(p)).second) unique.push_back(p);
-  DiagnosisPlan plan;
-  plan.points = static_cast<int>(unique.size());
-  RunDatabase db(database.file);
-  double seconds = 0.0;
-  bool timed = true;
-  for (const Experiment& e : experiments) {
-    int missing = 0;
-    for (const ModelParameters& p : unique)
+  return unique;
+}
+
+// The runs of those points: every experiment, every point, K seed pairs (k, k).
+std::vector<PoolTask> diagnosis_tasks(const std::vector<Experiment>& experiments, const std::vector<ModelParameters>& points, int K,
+                                      const RunOptions& run) {
+  std::vector<PoolTask> tasks;
+  for (const Experiment& e : experiments)
+    for (const ModelParameters& p : points)
       for (const SeedPair& pair : fit_seed_pairs(K)) {
-        RunOptions o = spec.run;
+        RunOptions o = run;
         o.packing_seed = pair.packing, o.strength_seed = pair.strength;
-        ++plan.runs;
-        if (db.find_done(simulation_key(e, p, o))) ++plan.recorded;
-        else ++missing;
+        tasks.push_back({&e, &p, o});
       }
-    if (missing == 0) continue;
-    RunFilter filter;
-    filter.experiment = e.id;
-    filter.status = "done";
-    filter.limit = 20;
-    std::vector<double> walls;
-    for (const RunRow& r : list_runs(db, filter))
-      if (r.wall_s) walls.push_back(*r.wall_s);
-    if (walls.empty()) {
-      timed = false;
+  return tasks;
+}
+
+int runs_at_once(const DiagnosisSpec& spec) {
+  return std::max(1, spec.parallel_seeds > 0 ? spec.parallel_seeds : static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+}  // namespace
+
+DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& given,
+                             const DiagnosisSpec& spec) {
+  const std::vector<Experiment> experiments = order_for_diagnosis(fit, given);
+  const int K = seeds_of(fit, spec);
+  const std::vector<ModelParameters> points = diagnosis_points(fit, spec);
+  DiagnosisPlan plan;
+  plan.points = static_cast<int>(points.size());
+  RunDatabase db(database.file);
+  // The runs go through one queue: the time is their summed typical wall over the runs at once.
+  double core_seconds = 0.0;
+  bool timed = true;
+  std::map<std::string, std::optional<double>> wall_of;
+  for (const PoolTask& t : diagnosis_tasks(experiments, points, K, spec.run)) {
+    ++plan.runs;
+    if (db.find_done(simulation_key(*t.experiment, *t.parameters, t.options))) {
+      ++plan.recorded;
       continue;
     }
-    std::sort(walls.begin(), walls.end());
-    const int at_once = std::max(1, std::min<int>(K, spec.parallel_seeds > 0 ? spec.parallel_seeds : int(std::thread::hardware_concurrency())));
-    seconds += missing * walls[walls.size() / 2] / at_once;
+    auto [at, fresh] = wall_of.try_emplace(t.experiment->id);
+    if (fresh) at->second = typical_wall_s(db, t.experiment->id);
+    if (at->second) core_seconds += *at->second;
+    else timed = false;
   }
-  plan.estimated_s = timed ? seconds : -1.0;
+  const int missing = plan.runs - plan.recorded;
+  plan.estimated_s = timed ? core_seconds / std::max(1, std::min(runs_at_once(spec), missing)) : -1.0;
   const int calibration_experiments = static_cast<int>(fit.experiments.size());
   plan.extended_fit_runs_at_most = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K * calibration_experiments;
   return plan;
@@ -191,14 +210,42 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   for (std::size_t e = 0; e < experiments.size(); ++e) (e < n_calibration ? out.calibration : out.held_out).push_back(experiments[e].id);
 
   JointObjective objective(database, experiments, objective_spec, fit.parameters, K, spec.run, spec.parallel_seeds);
+  std::set<std::int64_t> simulated_by_the_queue;  // read back as recorded by the points, but simulated by this diagnosis
   auto landed = [&](const SeedRuns& runs) {
-    out.runs_simulated += runs.simulated, out.runs_reused += runs.reused;
+    int ours = 0;
+    for (std::int64_t id : runs.run_ids) ours += static_cast<int>(simulated_by_the_queue.erase(id));
+    out.runs_simulated += runs.simulated + ours, out.runs_reused += runs.reused - ours;
     out.run_ids.insert(out.run_ids.end(), runs.run_ids.begin(), runs.run_ids.end());
   };
   auto point_label = [&](const std::string& what) {
     say(what + ": " + std::to_string(K) + " seeds on each of " + std::to_string(experiments.size()) + " experiments (" +
         std::to_string(out.runs_simulated) + " runs simulated, " + std::to_string(out.runs_reused) + " reused so far)");
   };
+
+  // 0. Every run the signatures and the screening will ask for, through one queue: a point's runs
+  // would otherwise wait for their slowest seed. A run that fails here (the rate check) is met again
+  // by the point that asks for it, which handles it (the seed pairs that ran at both points).
+  {
+    const std::vector<ModelParameters> points = diagnosis_points(fit, spec);
+    const std::vector<PoolTask> tasks = diagnosis_tasks(experiments, points, K, spec.run);
+    const auto started = std::chrono::steady_clock::now();
+    int count = 0;
+    say("simulating the runs of " + std::to_string(points.size()) + " parameter points through one queue");
+    const PoolOutcome pooled = simulate_pooled(database, tasks, spec.parallel_seeds, [&](std::size_t i, const RecordedRun& r) {
+      ++count;
+      if (r.reused) return;
+      const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() / 60.0;
+      char line[240];
+      std::snprintf(line, sizeof line, "  %s, seed (%llu, %llu), point %zu of %zu: simulated in %.0f s (Bg %.2f %%); %d of %zu runs landed, %.1f min so far",
+                    tasks[i].experiment->id.c_str(), static_cast<unsigned long long>(tasks[i].options.packing_seed),
+                    static_cast<unsigned long long>(tasks[i].options.strength_seed), i % (points.size() * K) / K + 1, points.size(),
+                    r.result.wall_s, r.result.bg_percent, count, tasks.size(), minutes);
+      say(line);
+    });
+    for (const std::optional<RecordedRun>& r : pooled.runs)
+      if (r && !r->reused) simulated_by_the_queue.insert(r->run_id);
+    if (pooled.failed > 0) say("  " + std::to_string(pooled.failed) + " run(s) failed; their points take the seed pairs that ran");
+  }
 
   // 1. Signatures at the fit, with the fit's uncertainty carried by the central differences of the
   // screening's base directions (the same seeds, the same points).

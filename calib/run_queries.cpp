@@ -98,6 +98,19 @@ nlohmann::ordered_json RunRow::to_json() const {
           {"error", error.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(error)}};
 }
 
+std::optional<double> typical_wall_s(RunDatabase& db, const std::string& experiment_id) {
+  RunFilter filter;
+  filter.experiment = experiment_id;
+  filter.status = "done";
+  filter.limit = 20;
+  std::vector<double> walls;
+  for (const RunRow& r : list_runs(db, filter))
+    if (r.wall_s) walls.push_back(*r.wall_s);
+  if (walls.empty()) return std::nullopt;
+  std::sort(walls.begin(), walls.end());
+  return walls[walls.size() / 2];
+}
+
 std::vector<RunRow> list_runs(RunDatabase& db, const RunFilter& f) {
   std::string sql =
       "SELECT id, experiment_id, status, started_at, coalesce(finished_at, ''), coalesce(error, ''), code_version, physics_version, "

@@ -44,6 +44,10 @@ struct RunRow {
 
 std::vector<RunRow> list_runs(RunDatabase& db, const RunFilter& filter);
 
+// How long a run of this experiment takes: the (upper) median wall time of its last 20 done runs;
+// none when none is recorded. For estimates and for the order in which runs are started.
+std::optional<double> typical_wall_s(RunDatabase& db, const std::string& experiment_id);
+
 // The loading branch of a recorded curve: compression (m) and force (N).
 struct RecordedCurve {
   std::vector<double> compression_m, force_N;

@@ -28,8 +28,9 @@ struct SeedRuns {
 // The fit's common random numbers: (k, k), k = 1..K.
 std::vector<SeedPair> fit_seed_pairs(int seeds);
 
-// parallel_seeds 0: as many at once as there are cores (or pairs to simulate, if fewer); the cores
-// are shared among the runs still to simulate, which does not change a result (decision 19).
+// Through one queue (run_pool.hpp). parallel_seeds 0: as many at once as there are cores (or pairs
+// to simulate, if fewer); the cores are shared among the runs still to simulate, which does not
+// change a result (decision 19). A failed run is thrown once every other run has landed.
 // `finished`, when given, hears of each run as it lands (from the worker threads, one at a time).
 // With a farm (database.farm, under mpirun) its ranks simulate the runs missing, parallel_seeds
 // being each rank's thread count when above 0.
