@@ -17,6 +17,7 @@
 #include "calib/run_database.hpp"
 #include "calib/run_pool.hpp"
 #include "calib/run_queries.hpp"
+#include "calib/score_test.hpp"
 #include "core/model_registry.hpp"
 #include "core/number_text.hpp"
 
@@ -124,6 +125,19 @@ std::vector<PoolTask> diagnosis_tasks(const std::vector<Experiment>& experiments
   return tasks;
 }
 
+// How many of the screening's rows belong to the calibration set: its experiments come first, and
+// with several experiments each row is named "ID: ...".
+Eigen::Index calibration_rows(const std::vector<std::string>& names, const std::vector<std::string>& calibration, std::size_t experiments) {
+  if (calibration.size() == experiments) return static_cast<Eigen::Index>(names.size());
+  Eigen::Index rows = 0;
+  for (const std::string& name : names) {
+    const bool ours = std::any_of(calibration.begin(), calibration.end(), [&](const std::string& id) { return name.rfind(id + ": ", 0) == 0; });
+    if (!ours) break;
+    ++rows;
+  }
+  return rows;
+}
+
 int runs_at_once(const DiagnosisSpec& spec) {
   return std::max(1, spec.parallel_seeds > 0 ? spec.parallel_seeds : static_cast<int>(std::thread::hardware_concurrency()));
 }
@@ -191,6 +205,7 @@ nlohmann::ordered_json Diagnosis::to_json() const {
           {"alarms", alarms.to_json()},
           {"refitted", named},
           {"still_alarmed_after_the_cause", still_alarmed},
+          {"named_but_not_seen_by_the_calibration_set", not_seen_by_calibration},
           {"confirmations", conf},
           {"runs_simulated", runs_simulated},
           {"runs_reused", runs_reused}};
@@ -287,17 +302,38 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     ++refits;
     const CandidateScore& score = out.screening.scores[index];
     const Candidate& c = score.candidate;
-    out.named.push_back(c.label());
-    say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
     CandidateConfirmation conf;
     conf.candidate = c;
     const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter);
     const double base_value = fit.parameters.value(c.parameter);
-    // The extended fit starts from one Gauss-Newton step of the base parameters and the candidate's
-    // together, from the screening's own derivatives (no new run): r + [J s] delta = 0 in least squares.
-    Eigen::MatrixXd A(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
-    A << out.screening.base_directions, score.sensitivity;
-    const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-out.screening.residuals);
+    // The extended fit must not see the held-out experiments, so everything it starts from comes from
+    // the calibration set's rows alone: one Gauss-Newton step of the base parameters and the
+    // candidate's together from the screening's derivatives (no new run), r + [J s] delta = 0 in least
+    // squares, and the score's one-step estimate (an instrument's value). (Until 2026-12-21 from every
+    // experiment's rows: the held-out data then leaked into the value that predicted them.)
+    const Eigen::Index rows = calibration_rows(out.screening.residual_names, out.calibration, experiments.size());
+    const Eigen::VectorXd r_calibration = out.screening.residuals.head(rows);
+    const Eigen::MatrixXd J_calibration = out.screening.base_directions.topRows(rows);
+    const Eigen::VectorXd s_calibration = score.sensitivity.head(rows);
+    const ScoreTest on_calibration = score_test(r_calibration, J_calibration, s_calibration);
+    Eigen::MatrixXd A(rows, J_calibration.cols() + 1);
+    A << J_calibration, s_calibration;
+    const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-r_calibration);
+    if (on_calibration.information == 0.0) {
+      // The calibration set cannot estimate the candidate's parameter: its experiments do not move
+      // with it (a size effect on spheres of the reference size), or only as a refit of the base
+      // parameters would. An extended fit there would keep its start, so nothing is refitted.
+      say("named: " + c.label() + "; not refitted: the calibration set cannot estimate " + c.parameter +
+          " (it does not move with it beyond what the base parameters absorb)");
+      CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
+      s.seen_by_calibration = false;
+      summaries.push_back(s);
+      out.not_seen_by_calibration.push_back(c.label());
+      --refits;  // nothing was fitted: it does not take a refit's place
+      continue;
+    }
+    out.named.push_back(c.label());
+    say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
     ModelParameters start = with_candidate_variant(fit.parameters, c);
     for (std::size_t i = 0; i < fit.fitted.size(); ++i) {
       const Bounds b = default_bounds(fit.fitted[i]);
@@ -312,14 +348,14 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     fs.parallel_seeds = spec.parallel_seeds;
     fs.max_evals = spec.refit_max_evals;
     fs.jacobian_step_relative = spec.jacobian_step_relative;
-    const double linear_low = base_value + score.test.step - z95 * score.test.step_stderr;
-    const double linear_high = base_value + score.test.step + z95 * score.test.step_stderr;
+    const double linear_low = base_value + on_calibration.step - z95 * on_calibration.step_stderr;
+    const double linear_high = base_value + on_calibration.step + z95 * on_calibration.step_stderr;
     if (c.role == "instrument") {
       // The record is linear in an instrument's parameter (and the fit cannot search it: it reads
       // the record): the step's value stands, the base parameters refitted under it.
       start.set(c.parameter, one_step);
       conf.value = one_step, conf.low = linear_low, conf.high = linear_high;
-      conf.interval_method = "the Gauss-Newton step from the base fit (the record is read again; linear in it), +-1.96 se of the score";
+      conf.interval_method = "the Gauss-Newton step from the base fit on the calibration set (the record is read again; linear in it), +-1.96 se of its score";
     } else if (is_whole_number_parameter(c.parameter)) {
       // A count cannot be searched continuously: the base parameters refitted at the count the
       // step rounds to, its interval the linear one widened to whole numbers.
@@ -328,7 +364,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       conf.value = n;
       conf.low = std::max(d->physical.lower, std::floor(linear_low));
       conf.high = std::min(d->physical.upper, std::ceil(linear_high));
-      conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the score's linear 95 % interval widened to whole numbers";
+      conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the calibration set's score's linear 95 % interval widened to whole numbers";
     } else {
       start.set(c.parameter, one_step);
       fs.fit.push_back(c.parameter);

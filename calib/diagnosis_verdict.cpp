@@ -87,6 +87,9 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
                     g3(c.curve_rms_after).c_str());
       causes += (causes.empty() ? "" : "; ") + std::string(text);
       v.causes.push_back(c.label);
+    } else if (!c.seen_by_calibration) {
+      unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " cannot be estimated from the calibration set (it does not move with " +
+                     c.parameter + " beyond what the base parameters absorb): not confirmed";
     } else if (c.held_out) {
       std::snprintf(text, sizeof text, "%s fits it (%s = %s) but predicts no better on the held-out experiments (chi2 %s to %s, gain 95 %% [%s, %s])",
                     c.label.c_str(), c.parameter.c_str(), g3(c.value).c_str(), g3(c.chi2_before).c_str(), g3(c.chi2_after).c_str(),

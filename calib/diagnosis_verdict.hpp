@@ -60,6 +60,7 @@ struct CauseSummary {
   double curve_rms_before = 0.0, curve_rms_after = 0.0;
   bool held_out = false;  // there was an experiment to judge it on
   bool confirmed = false;
+  bool seen_by_calibration = true;  // the calibration set can estimate its parameter (else it is not refitted)
 };
 
 struct DiagnosisVerdict {

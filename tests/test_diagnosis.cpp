@@ -8,7 +8,9 @@
 //
 // Measured when written (4 repetitions, K = 4): the base fit absorbs the offset into E (27.6 GPa
 // for 45); the offset is refitted to 0.214 [0.109, 0.319] and the held-out chi2 falls from 31.6 to
-// 12.4 (gain 95 % [8.1, 30.4]). With the roles swapped (fitted on the graded mix) the offset is
+// 12.4 (gain 95 % [8.1, 30.4]). Since 2026-12-21 the offset's value comes from the calibration
+// set's rows alone (before, the held-out rows leaked into the value that predicted them):
+// 0.161 [-0.017, 0.339], held-out chi2 from 31.8 to 16.8 (gain 95 % [8.6, 21.2]). With the roles swapped (fitted on the graded mix) the offset is
 // named too, but the held-out equal spheres' seeds 1-4 break 16 % at the truth where the data's
 // break 11 % (2.5 sd), so their Bg hides the better curve: 100 spheres are a noisy judge.
 
@@ -119,7 +121,9 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   // Equal spheres show no fragment rule (their sieves are Bg); the graded mix's sieves do, so the
   // screening over both names it, and the held-out graded mix judges the refit. Measured when
   // written (the study's row, scripts/diagnosis_study.sh with FIT_ON=mini_crush): next_sieve_share
-  // 0.345 [0.238, 0.452], held-out chi2 from 132 to 19 (gain 95 % [86, 140]).
+  // 0.345 [0.238, 0.452], held-out chi2 from 132 to 19 (gain 95 % [86, 140]); with the extended
+  // fit's start from the calibration set's rows alone (2026-12-21): 0.403 [0.253, 0.553], from 134.1
+  // to 19.1 (gain 95 % [95.3, 134.8]).
   const fs::path dir = ugm::test::scratch("diagnosis_fragments");
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
   truth.parameters.fragments = "split";

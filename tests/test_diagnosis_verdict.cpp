@@ -109,6 +109,13 @@ TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data be
   CHECK(no_cause.text.find("do not hold up on the held-out experiments (weakening repeated: max_fractures fits it") != std::string::npos);
   c.held_out = false;  // with nothing held out the lean cannot be judged: it stays an alarm
   CHECK(ugm::diagnosis_verdict(lean, signatures, {c}).kind == "unexplained");
+  // A candidate the calibration set cannot estimate is not refitted (its value would come from the
+  // held-out data that judge it): an alarm that stays unexplained, and the verdict says why.
+  c.seen_by_calibration = false;
+  const ugm::DiagnosisVerdict unseen = ugm::diagnosis_verdict(lean, signatures, {c});
+  CHECK(unseen.kind == "unexplained");
+  CHECK(unseen.text.find("weakening repeated: max_fractures cannot be estimated from the calibration set") != std::string::npos);
+  CHECK(unseen.causes.empty());
 }
 
 TEST_CASE("a fit file's objective and record are read back as the fit wrote them, and a bad field is named", "[diagnosis][fit file]") {
