@@ -246,9 +246,10 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const auto started = std::chrono::steady_clock::now();
     int count = 0;
     say("simulating the runs of " + std::to_string(points.size()) + " parameter points through one queue");
-    const PoolOutcome pooled = simulate_pooled(database, tasks, spec.parallel_seeds, [&](std::size_t i, const RecordedRun& r) {
+    auto heard = [&](std::size_t i, const RecordedRun& r) {
       ++count;
       if (r.reused) return;
+      simulated_by_the_queue.insert(r.run_id);
       const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() / 60.0;
       char line[240];
       std::snprintf(line, sizeof line, "  %s, seed (%llu, %llu), point %zu of %zu: simulated in %.0f s (Bg %.2f %%); %d of %zu runs landed, %.1f min so far",
@@ -256,10 +257,13 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                     static_cast<unsigned long long>(tasks[i].options.strength_seed), i % (points.size() * K) / K + 1, points.size(),
                     r.result.wall_s, r.result.bg_percent, count, tasks.size(), minutes);
       say(line);
-    });
-    for (const std::optional<RecordedRun>& r : pooled.runs)
-      if (r && !r->reused) simulated_by_the_queue.insert(r->run_id);
-    if (pooled.failed > 0) say("  " + std::to_string(pooled.failed) + " run(s) failed; their points take the seed pairs that ran");
+    };
+    try {
+      const PoolOutcome pooled = simulate_pooled(database, tasks, spec.parallel_seeds, heard);
+      if (pooled.failed > 0) say("  " + std::to_string(pooled.failed) + " run(s) failed; their points take the seed pairs that ran");
+    } catch (const std::runtime_error& failed) {  // a farm throws a failed run once its runs in flight have landed
+      say(std::string("  a run failed in the queue (") + failed.what() + "); the points simulate what is left");
+    }
   }
 
   // 1. Signatures at the fit, with the fit's uncertainty carried by the central differences of the

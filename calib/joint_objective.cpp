@@ -28,8 +28,10 @@ const JointObjective::Point& JointObjective::evaluate(const ModelParameters& p, 
   if (auto it = memo_.find(key); it != memo_.end()) return it->second;
   const bool joint = experiments_.size() > 1;
   Point out;
+  // Every experiment's seeds through one queue: a joint point waits for its slowest run once.
+  std::vector<SeedRuns> all = simulate_seed_pairs(database_, experiments_, p, fit_seed_pairs(seeds_), run_, parallel_seeds_);
   for (std::size_t e = 0; e < experiments_.size(); ++e) {
-    SeedRuns runs = simulate_seed_pairs(database_, experiments_[e], p, fit_seed_pairs(seeds_), run_, parallel_seeds_);
+    SeedRuns& runs = all[e];
     if (landed) landed(runs);
     if (pool_seed_scatter) pool_with_seed_scatter(targets_[e], objective_, runs.runs);
     const Residuals part = residuals(targets_[e], objective_, runs.runs);

@@ -12,9 +12,10 @@ std::vector<SeedPair> fit_seed_pairs(int seeds) {
   return pairs;
 }
 
-SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
-                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds,
-                             const std::function<void(const std::string&)>& finished) {
+namespace {
+
+std::vector<PoolTask> pair_tasks(const Experiment& experiment, const ModelParameters& parameters, const std::vector<SeedPair>& pairs,
+                                 const RunOptions& run) {
   std::vector<PoolTask> tasks;
   for (const SeedPair& pair : pairs) {
     RunOptions o = run;
@@ -22,6 +23,27 @@ SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experim
     o.strength_seed = pair.strength;
     tasks.push_back({&experiment, &parameters, o});
   }
+  return tasks;
+}
+
+// Tasks [from, from + count) of a pool that has landed without a failure.
+SeedRuns seed_runs_of(const PoolOutcome& pooled, std::size_t from, std::size_t count) {
+  SeedRuns out;
+  for (std::size_t i = from; i < from + count; ++i) {
+    const RecordedRun& r = *pooled.runs[i];
+    out.runs.push_back(r.result);
+    out.run_ids.push_back(r.run_id);
+    ++(r.reused ? out.reused : out.simulated);
+  }
+  return out;
+}
+
+}  // namespace
+
+SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experiment, const ModelParameters& parameters,
+                             const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds,
+                             const std::function<void(const std::string&)>& finished) {
+  const std::vector<PoolTask> tasks = pair_tasks(experiment, parameters, pairs, run);
   int landed = 0;
   const PoolOutcome pooled = simulate_pooled(database, tasks, parallel_seeds, [&](std::size_t i, const RecordedRun& r) {
     if (!finished) return;
@@ -33,13 +55,21 @@ SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experim
     finished(line);
   });
   pooled.rethrow_first_failure();  // every other run has landed, recorded, by then
-  SeedRuns out;
-  for (const std::optional<RecordedRun>& r : pooled.runs) {
-    out.runs.push_back(r->result);
-    out.run_ids.push_back(r->run_id);
+  return seed_runs_of(pooled, 0, tasks.size());
+}
+
+std::vector<SeedRuns> simulate_seed_pairs(const RunPlace& database, const std::vector<Experiment>& experiments,
+                                          const ModelParameters& parameters, const std::vector<SeedPair>& pairs, const RunOptions& run,
+                                          int parallel_seeds) {
+  std::vector<PoolTask> tasks;
+  for (const Experiment& e : experiments) {
+    const std::vector<PoolTask> of_one = pair_tasks(e, parameters, pairs, run);
+    tasks.insert(tasks.end(), of_one.begin(), of_one.end());
   }
-  out.simulated = pooled.simulated;
-  out.reused = pooled.reused;
+  const PoolOutcome pooled = simulate_pooled(database, tasks, parallel_seeds);
+  pooled.rethrow_first_failure();
+  std::vector<SeedRuns> out;
+  for (std::size_t e = 0; e < experiments.size(); ++e) out.push_back(seed_runs_of(pooled, e * pairs.size(), pairs.size()));
   return out;
 }
 

@@ -38,4 +38,10 @@ SeedRuns simulate_seed_pairs(const RunPlace& database, const Experiment& experim
                              const std::vector<SeedPair>& pairs, const RunOptions& run, int parallel_seeds = 0,
                              const std::function<void(const std::string&)>& finished = {});
 
+// The same pairs of several experiments at one parameter point, all through one queue (a joint
+// objective's point), per experiment in the order given.
+std::vector<SeedRuns> simulate_seed_pairs(const RunPlace& database, const std::vector<Experiment>& experiments,
+                                          const ModelParameters& parameters, const std::vector<SeedPair>& pairs, const RunOptions& run,
+                                          int parallel_seeds = 0);
+
 }  // namespace ugm

@@ -61,6 +61,7 @@ planted() {  # name, then what one() takes after it: run it when PLANTED names i
 }
 planted seating_offset 0 --instrument miscalibrated --seating-offset-mm 0.3
 planted compliance_error 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.03
+planted compliance_error_large 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.08
 planted max_fractures 0 --weakening repeated --max-fractures 5
 planted beta 0 --weakening size-dependent --beta -2
 planted alpha 0 --failure size-exponent --alpha 6
