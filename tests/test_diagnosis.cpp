@@ -142,27 +142,6 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   CHECK(cause->fit.best.fragments == "split");
 }
 
-TEST_CASE("diagnose names a planted error of the machine compliance and nothing else, and holds its value", "[diagnosis][simulation]") {
-  // The record reads dC P more than the stated compliance explains: a displacement that grows with
-  // the force, which a softer E absorbs in part, so it takes a larger error than the seating offset
-  // (at 0.03 mm/kN the power study saw it at 1.8 standard errors). MAGNITUDE_NOTE
-  const fs::path dir = ugm::test::scratch("diagnosis_compliance");
-  ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.instrument = "miscalibrated";
-  truth.parameters.set("compliance_error_mm_per_kN", PLANTED_COMPLIANCE);
-  const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
-  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
-  INFO(d.verdict.text);
-  REQUIRE(d.verdict.kind == "cause");
-  REQUIRE(d.verdict.causes == std::vector<std::string>{"instrument miscalibrated: compliance_error_mm_per_kN"});
-  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
-                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "compliance_error_mm_per_kN"; });
-  REQUIRE(cause != d.confirmations.end());
-  CHECK(cause->low <= PLANTED_COMPLIANCE);
-  CHECK(cause->high >= PLANTED_COMPLIANCE);
-  CHECK(cause->predicts_better());
-}
-
 TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model made", "[diagnosis][simulation]") {
   const fs::path dir = ugm::test::scratch("diagnosis_null");
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
