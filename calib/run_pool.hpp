@@ -40,7 +40,9 @@ struct PoolOutcome {
 // stop the others: each lands, recorded as done or failed. `landed` hears each task's index and
 // run as it lands (recorded ones first), one at a time. With a farm (database.farm, under mpirun)
 // its ranks simulate the missing runs, `parallel_runs` being each rank's thread count when above 0,
-// and a failure is thrown once the farm's runs in flight have landed.
+// and a failure is thrown once the farm's runs in flight have landed. The tasks are expected to be
+// distinct simulations (every caller's are: distinct seed pairs, distinct points); two tasks of one
+// simulation key, both missing, would both be simulated.
 PoolOutcome simulate_pooled(const RunPlace& database, const std::vector<PoolTask>& tasks, int parallel_runs = 0,
                             const std::function<void(std::size_t, const RecordedRun&)>& landed = {});
 
