@@ -59,7 +59,7 @@ void FitSpec::validate() const {
                                   start.weakening + ", fragments " + start.fragments + "); it belongs to " +
                                   builtin_model_registry().declared_by(fit[i]));
     for (const auto& d : builtin_model_registry().variant(ModelRole::instrument, start.instrument).parameters)
-      if (d.name == fit[i])
+      if (d.name == fit[i] && !search_instrument)
         throw std::invalid_argument("--fit " + fit[i] + ": an instrument parameter acts on the measured record, which a fit reads once; "
                                     "fix it with --set (ugmcalib diagnose is to fit it)");
     const double x = start.value(fit[i]);
@@ -121,7 +121,8 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   check_fit_experiments(experiments);
   const std::size_t n_exp = experiments.size();
   const bool joint = n_exp > 1;
-  // The record as the start point's instrument reads it (its parameters are not fitted: below).
+  // The record as the start point's instrument reads it (and as each point's does, where an
+  // instrument parameter is searched).
   JointObjective objective(database, experiments, spec.objective, spec.start, spec.seeds, spec.run, spec.parallel_seeds);
   const std::string fit_name = fit_name_of(experiments);
   const auto start_time = std::chrono::steady_clock::now();
@@ -299,7 +300,7 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   std::vector<nlohmann::ordered_json> by_experiment;
   for (std::size_t e = 0; e < n_exp; ++e) {
     const SeedRuns& point = at_best.runs[e];
-    const MeasuredTargets& t = objective.targets()[e];
+    const MeasuredTargets& t = objective.targets_at(best)[e];
     std::vector<double> bg_seeds;
     for (const RunResult& r : point.runs) bg_seeds.push_back(r.bg_percent);
     const BgSpread bg_at_optimum = bg_spread(bg_seeds);

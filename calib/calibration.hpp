@@ -48,6 +48,10 @@ struct FitSpec {
   ObjectiveSpec objective;
   RunOptions run;                          // cache, speed, time-step safety; seeds are set per run
   int parallel_seeds = 0;                  // 0: as many as cores (each run on cores / parallel threads)
+  // An instrument parameter may be fitted: each point reads the record its own way (no run more; the
+  // instrument never enters a simulation). Only a diagnosis's extended fit sets it: `fit` takes the
+  // record as the instrument given reads it.
+  bool search_instrument = false;
 
   // Throws std::invalid_argument on an unknown name or algorithm, a start outside its bounds,
   // K < 1, max_evals < 0: before any simulation. max_evals 0: no search, the start point's

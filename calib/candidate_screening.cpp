@@ -72,12 +72,12 @@ double base_step(const ModelParameters& fit, const std::string& name, double jac
 // fit's own already.
 const ModelParameters* variant_base(const ModelParameters& fit, const Candidate& c) { return c.role == "contact" ? nullptr : &fit; }
 
-// An instrument's parameter moves the record, not the runs: the fit's runs read twice.
-Eigen::VectorXd reading_sensitivity(const JointObjective& objective, const ModelParameters& fit, const Candidate& c, const Landed& landed) {
+// An instrument's parameter moves the record, not the runs: the fit's runs read twice (a point reads
+// the record as its own instrument does; its runs are the fit's, recorded).
+Eigen::VectorXd reading_sensitivity(JointObjective& objective, const ModelParameters& fit, const Candidate& c, const Landed& landed) {
   const auto [plus, minus, distance] = difference_points(with_candidate_variant(fit, c), c.parameter, c.step);
-  JointObjective read_plus = objective.read_as(plus), read_minus = objective.read_as(minus);
-  const Eigen::VectorXd rp = as_vector(read_plus.evaluate(fit, landed, true).residuals);
-  const Eigen::VectorXd rm = as_vector(read_minus.evaluate(fit, landed, true).residuals);
+  const Eigen::VectorXd rp = as_vector(objective.evaluate(plus, landed).residuals);
+  const Eigen::VectorXd rm = as_vector(objective.evaluate(minus, landed).residuals);
   return (rp - rm) / distance;
 }
 

@@ -346,6 +346,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const double one_step = std::clamp(base_value + delta(delta.size() - 1), d->search_lower, d->search_upper);
     FitSpec fs;
     fs.fit = fit.fitted;
+    fs.search_instrument = true;  // the record read at each point: an extended fit's own instrument parameter, or one a fit given to diagnose found
     fs.seeds = K;
     fs.objective = objective_spec;
     fs.run = spec.run;
@@ -355,11 +356,13 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const double linear_low = base_value + on_calibration.step - z95 * on_calibration.step_stderr;
     const double linear_high = base_value + on_calibration.step + z95 * on_calibration.step_stderr;
     if (c.role == "instrument") {
-      // The record is linear in an instrument's parameter (and the fit cannot search it: it reads
-      // the record): the step's value stands, the base parameters refitted under it.
+      // Searched with the base parameters, each point reading the record its own way (no run of its
+      // own). Until 2026-12-22 the step's value stood and only the base parameters were refitted
+      // under it: where the base fit had taken most of the error into E (a compliance error), one
+      // linear step from there gave back half of it.
       start.set(c.parameter, one_step);
-      conf.value = one_step, conf.low = linear_low, conf.high = linear_high;
-      conf.interval_method = "the Gauss-Newton step from the base fit on the calibration set (the record is read again; linear in it), +-1.96 se of its score";
+      fs.fit.push_back(c.parameter);
+      conf.interval_method = "the extended fit's linearised 95 % interval (the record read again at each value of the instrument's parameter)";
     } else if (is_whole_number_parameter(c.parameter)) {
       // A count cannot be searched continuously: the base parameters refitted at the count the
       // step rounds to, its interval the linear one widened to whole numbers.

@@ -27,8 +27,10 @@ class JointObjective {
     std::vector<SeedRuns> runs;   // per experiment, in the order given
   };
 
-  // Each record is read as `reading`'s instrument reads it (instrument parameters are not fitted).
-  // With several experiments each residual is named "ID: ..."; with one, plainly.
+  // Each record is read as `reading`'s instrument reads it; a point whose instrument differs (an
+  // instrument parameter searched by a diagnosis's extended fit) reads it its own way, no run more:
+  // the instrument never enters a simulation. With several experiments each residual is named
+  // "ID: ..."; with one, plainly.
   JointObjective(RunPlace database, const std::vector<Experiment>& experiments, const ObjectiveSpec& objective,
                  const ModelParameters& reading, int seeds, RunOptions run, int parallel_seeds);
 
@@ -56,6 +58,8 @@ class JointObjective {
 
   const std::vector<Experiment>& experiments() const { return experiments_; }
   const std::vector<MeasuredTargets>& targets() const { return targets_; }
+  // The targets as `p`'s instrument reads the record (pooled as targets() are).
+  const std::vector<MeasuredTargets>& targets_at(const ModelParameters& p);
   const ObjectiveSpec& objective() const { return objective_; }
   int seeds() const { return seeds_; }
 
@@ -64,9 +68,14 @@ class JointObjective {
   std::vector<Experiment> experiments_;
   ObjectiveSpec objective_;
   std::vector<MeasuredTargets> targets_;
+  // Other readings' targets, by instrument, and the runs the scales were pooled with (to pool those
+  // the same way: a reading shifts the measured means, not the seed scatter).
+  std::map<MemoKey, std::vector<MeasuredTargets>> reread_targets_;
+  std::vector<std::vector<RunResult>> pooled_with_;
   int seeds_;
   RunOptions run_;
   int parallel_seeds_;
+  ModelParameters reading_;
   std::map<MemoKey, Point> memo_;
 };
 
@@ -74,5 +83,7 @@ class JointObjective {
 // whether contacts may fail. (The values alone confused variants whose own parameters had equal
 // values: size-exponent alpha 0.5 and size-dependent beta 0.5.)
 MemoKey memo_key(const ModelParameters& p);
+// A reading's identity: the instrument variant and its parameters' values.
+MemoKey instrument_key(const ModelParameters& p);
 
 }  // namespace ugm

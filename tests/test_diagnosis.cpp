@@ -163,3 +163,41 @@ TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model ma
   CHECK(d.confirmations.empty());
   CHECK(d.alarms.members.size() == d.screening.scores.size() + 2);  // the curve and Bg (equal spheres: the sieves are Bg), then the candidates
 }
+
+TEST_CASE("an extended fit searches an instrument's parameter with the base ones, reading the record anew at each point", "[diagnosis][simulation][instrument]") {
+  // What the search does, checked: `fit` refuses an instrument parameter, a diagnosis's extended fit
+  // searches it, and each point reads the record as its own instrument does (at the optimum the
+  // measured means sit dC P to the left of the record's). Before 2026-12-22 one Gauss-Newton step
+  // stood: for a planted 0.08 mm/kN it gave +0.041 +- 0.016, an interval that left out the truth.
+  // Measured when written (4 repetitions, K = 4, 16 evaluations): on the equal spheres alone
+  // dC = 0.017 [-0.050, 0.083], E 30.6 [11.8, 49.3]; on both mini experiments jointly 0.033
+  // [-0.008, 0.073], E 25.8 [15.8, 35.8]. Specimens this small cannot tell a compliance error from a
+  // softer E (results/diagnosis-power-study.md), so the planted value is not asked for here.
+  const fs::path dir = ugm::test::scratch("diagnosis_compliance_search");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.instrument = "miscalibrated";
+  truth.parameters.set("compliance_error_mm_per_kN", 0.08);
+  const PlantedCase c = planted_case(dir, truth);
+  CHECK(c.fit.parameters.value("E_GPa") < 40.0);  // the base fit took the error into E (45 GPa made the data)
+
+  ugm::FitSpec extended;
+  extended.fit = {"E_GPa", "sigma_w_MPa", "compliance_error_mm_per_kN"};
+  extended.start = c.fit.parameters;
+  extended.start.instrument = "miscalibrated";
+  extended.seeds = 4;
+  extended.max_evals = 16;
+  extended.run = c.spec.run;
+  CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", c.spheres, extended), Catch::Contains("ugmcalib diagnose is to fit it"));
+  extended.search_instrument = true;
+  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", c.spheres, extended);
+  INFO(fit.json["parameters"].dump(1));
+  const auto& dc = fit.json["parameters"]["compliance_error_mm_per_kN"];
+  CHECK(dc["fitted"] == true);
+  REQUIRE(dc["ci95"].is_array());
+  CHECK(fit.best.value("compliance_error_mm_per_kN") > 0.0);  // moved from its start, 0, towards the planted error
+  const ugm::MeasuredTargets& read = fit.experiments.front().targets;
+  const ugm::MeasuredTargets as_recorded = ugm::measured_targets(c.spheres, extended.objective, 4);
+  const std::size_t top = read.levels_N.size() - 1;
+  CHECK(as_recorded.compression_mean_m[top] - read.compression_mean_m[top] ==
+        Approx(1e-6 * fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
+}
