@@ -109,8 +109,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "uncertainty carried by the screening's central differences in the fitted parameters (J C J^T). All the tests of this diagnosis form one family (the signature groups of every experiment "
         "and each candidate's score); Holm's step-down keeps the chance of any alarm on data the model could have made at "
      << diagnosis_false_alarm_rate << ". A candidate is named when its score raises an alarm, is refitted with the base parameters on "
-        "the calibration set and is a cause only if it then predicts the held-out experiments better than the base fit by more than the "
-        "seed noise (the 95 % jackknife interval of the chi2 gain above zero). calib/README.md gives the design and its references.\n\n";
+        "the calibration set and is a cause only if it then predicts the held-out experiments (and, with several calibration experiments, each of them left out "
+        "of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). calib/README.md gives the design and its references.\n\n";
   md << "## Signatures at the fit\n\n| experiment | group | statistic | dof | p | p (Holm, family) |\n|---|---|---|---|---|---|\n";
   std::size_t member = 0;
   for (const MisfitSignature& s : d.signatures)
@@ -174,7 +174,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     md << "| held out | chi2 before | after | dof | curve rms % before | after | Bg error before | after | sieves rms before | after | gain 95 % |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const HeldOutComparison& h : c.held_out)
-      md << "| " << h.experiment << " | " << fixed(h.before.chi2) << " | " << fixed(h.after.chi2) << " | " << h.before.dof << " | "
+      md << "| " << h.experiment << (h.fitted_on == d.calibration ? "" : " (left out: both refitted on " + nlohmann::json(h.fitted_on).dump() + ")")
+         << " | " << fixed(h.before.chi2) << " | " << fixed(h.after.chi2) << " | " << h.before.dof << " | "
          << fixed(h.before.curve_rms_percent) << " | " << fixed(h.after.curve_rms_percent) << " | " << fixed(h.before.bg_error_points) << " | "
          << fixed(h.after.bg_error_points) << " | " << fixed(h.before.sieves_rms_points) << " | " << fixed(h.after.sieves_rms_points) << " | ["
          << fixed(h.gain_low) << ", " << fixed(h.gain_high) << "] |\n";
@@ -185,8 +186,10 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
      << "- The screening and the extended fits use the fit's objective with the sieves added wherever a repetition has both sieve "
         "analyses (a fragment rule shows nowhere else); the held-out misfit is the signature's chi2 summed over its groups, without "
         "parameter uncertainty on either side.\n"
-     << "- An instrument candidate is fitted by the score's Gauss-Newton step (the record is linear in it) with the base parameters "
-        "refitted at that value; a whole-number candidate (max_fractures) at the step's rounding, its interval widened to whole numbers.\n"
+     << "- An instrument candidate is searched with the base parameters, the record read again at each point (no run of its own); a "
+        "whole-number candidate (max_fractures) is held at the Gauss-Newton step's rounding, its interval widened to whole numbers.\n"
+     << "- With several calibration experiments each is also left out in turn: the base and the extended model are both refitted on "
+        "the others (each from one Gauss-Newton step on their rows) and predict it; those comparisons count with the held-out ones.\n"
      << "- A dataset's provenance is never read.\n";
   return md.str();
 }

@@ -125,15 +125,13 @@ std::vector<PoolTask> diagnosis_tasks(const std::vector<Experiment>& experiments
   return tasks;
 }
 
-// How many of the screening's rows belong to the calibration set: its experiments come first, and
-// with several experiments each row is named "ID: ...".
-Eigen::Index calibration_rows(const std::vector<std::string>& names, const std::vector<std::string>& calibration, std::size_t experiments) {
-  if (calibration.size() == experiments) return static_cast<Eigen::Index>(names.size());
-  Eigen::Index rows = 0;
-  for (const std::string& name : names) {
-    const bool ours = std::any_of(calibration.begin(), calibration.end(), [&](const std::string& id) { return name.rfind(id + ": ", 0) == 0; });
-    if (!ours) break;
-    ++rows;
+// The screening's rows of the given experiments: with several experiments each row is named "ID: ...",
+// and the experiments come one after the other; with one, every row is its.
+std::vector<Eigen::Index> rows_of(const std::vector<std::string>& names, const std::vector<std::string>& ids, std::size_t experiments) {
+  std::vector<Eigen::Index> rows;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const bool ours = experiments == 1 || std::any_of(ids.begin(), ids.end(), [&](const std::string& id) { return names[k].rfind(id + ": ", 0) == 0; });
+    if (ours) rows.push_back(static_cast<Eigen::Index>(k));
   }
   return rows;
 }
@@ -170,7 +168,11 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   const int missing = plan.runs - plan.recorded;
   plan.estimated_s = timed ? core_seconds / std::max(1, std::min(runs_at_once(spec), missing)) : -1.0;
   const int calibration_experiments = static_cast<int>(fit.experiments.size());
-  plan.extended_fit_runs_at_most = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K * calibration_experiments;
+  const int per_experiment = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K;
+  plan.extended_fit_runs_at_most = per_experiment * calibration_experiments;
+  // Leaving each calibration experiment out: two refits on the others and two predictions of it.
+  if (calibration_experiments >= 2)
+    plan.extended_fit_runs_at_most += calibration_experiments * (2 * per_experiment * (calibration_experiments - 1) + 2 * K);
   return plan;
 }
 
@@ -313,16 +315,32 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     // The extended fit must not see the held-out experiments, so everything it starts from comes from
     // the calibration set's rows alone: one Gauss-Newton step of the base parameters and the
     // candidate's together from the screening's derivatives (no new run), r + [J s] delta = 0 in least
-    // squares, and the score's one-step estimate (an instrument's value). (Until 2026-12-21 from every
-    // experiment's rows: the held-out data then leaked into the value that predicted them.)
-    const Eigen::Index rows = calibration_rows(out.screening.residual_names, out.calibration, experiments.size());
-    const Eigen::VectorXd r_calibration = out.screening.residuals.head(rows);
-    const Eigen::MatrixXd J_calibration = out.screening.base_directions.topRows(rows);
-    const Eigen::VectorXd s_calibration = score.sensitivity.head(rows);
-    const ScoreTest on_calibration = score_test(r_calibration, J_calibration, s_calibration);
-    Eigen::MatrixXd A(rows, J_calibration.cols() + 1);
-    A << J_calibration, s_calibration;
-    const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-r_calibration);
+    // squares. (Until 2026-12-21 from every experiment's rows: the held-out data then leaked into the
+    // value that predicted them.) A left-out refit below takes its step from the others' rows.
+    auto step_start = [&](const std::vector<Eigen::Index>& rows, bool with_candidate) {
+      const Eigen::VectorXd r = out.screening.residuals(rows);
+      const Eigen::MatrixXd J = out.screening.base_directions(rows, Eigen::all);
+      Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), J.cols() + (with_candidate ? 1 : 0));
+      if (with_candidate) A << J, score.sensitivity(rows);
+      else A << J;
+      const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-r);
+      ModelParameters p = with_candidate ? with_candidate_variant(fit.parameters, c) : fit.parameters;
+      for (std::size_t i = 0; i < fit.fitted.size(); ++i) {
+        const Bounds b = default_bounds(fit.fitted[i]);
+        p.set(fit.fitted[i], std::clamp(fit.parameters.value(fit.fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
+      }
+      if (with_candidate) {
+        double v = std::clamp(base_value + delta(delta.size() - 1), d->search_lower, d->search_upper);
+        // A count cannot be searched continuously: it is held at the step's rounding.
+        if (is_whole_number_parameter(c.parameter)) v = std::clamp(std::round(v), d->physical.lower + 1.0, d->search_upper);
+        p.set(c.parameter, v);
+      }
+      return p;
+    };
+    const std::vector<Eigen::Index> calibration_row_set = rows_of(out.screening.residual_names, out.calibration, experiments.size());
+    const ScoreTest on_calibration = score_test(out.screening.residuals(calibration_row_set),
+                                                out.screening.base_directions(calibration_row_set, Eigen::all),
+                                                score.sensitivity(calibration_row_set));
     if (on_calibration.information == 0.0) {
       // The calibration set cannot estimate the candidate's parameter: its experiments do not move
       // with it (a size effect on spheres of the reference size), or only as a refit of the base
@@ -338,12 +356,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     }
     out.named.push_back(c.label());
     say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
-    ModelParameters start = with_candidate_variant(fit.parameters, c);
-    for (std::size_t i = 0; i < fit.fitted.size(); ++i) {
-      const Bounds b = default_bounds(fit.fitted[i]);
-      start.set(fit.fitted[i], std::clamp(fit.parameters.value(fit.fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
-    }
-    const double one_step = std::clamp(base_value + delta(delta.size() - 1), d->search_lower, d->search_upper);
+    ModelParameters start = step_start(calibration_row_set, true);
     FitSpec fs;
     fs.fit = fit.fitted;
     fs.search_instrument = true;  // the record read at each point: an extended fit's own instrument parameter, or one a fit given to diagnose found
@@ -360,27 +373,26 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       // own). Until 2026-12-22 the step's value stood and only the base parameters were refitted
       // under it: where the base fit had taken most of the error into E (a compliance error), one
       // linear step from there gave back half of it.
-      start.set(c.parameter, one_step);
       fs.fit.push_back(c.parameter);
       conf.interval_method = "the extended fit's linearised 95 % interval (the record read again at each value of the instrument's parameter)";
     } else if (is_whole_number_parameter(c.parameter)) {
       // A count cannot be searched continuously: the base parameters refitted at the count the
       // step rounds to, its interval the linear one widened to whole numbers.
-      const double n = std::clamp(std::round(one_step), d->physical.lower + 1.0, d->search_upper);
-      start.set(c.parameter, n);
-      conf.value = n;
+      conf.value = start.value(c.parameter);
       conf.low = std::max(d->physical.lower, std::floor(linear_low));
       conf.high = std::min(d->physical.upper, std::ceil(linear_high));
       conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the calibration set's score's linear 95 % interval widened to whole numbers";
     } else {
-      start.set(c.parameter, one_step);
       fs.fit.push_back(c.parameter);
       conf.interval_method = "the extended fit's linearised 95 % interval";
     }
     fs.start = start;
+    auto account = [&](const FitResult& f) {
+      out.runs_simulated += f.runs_simulated, out.runs_reused += f.runs_reused;
+      for (const auto& id : f.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+    };
     conf.fit = run_fit(database, calibration, fs);
-    out.runs_simulated += conf.fit.runs_simulated, out.runs_reused += conf.fit.runs_reused;
-    for (const auto& id : conf.fit.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+    account(conf.fit);
     const bool candidate_searched = std::find(fs.fit.begin(), fs.fit.end(), c.parameter) != fs.fit.end();
     if (candidate_searched) {
       const auto& row = conf.fit.json["parameters"][c.parameter];
@@ -398,6 +410,37 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       const HeldOutComparison& h = conf.held_out.back();
       conf.chi2_gain += h.chi2_gain;
       half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+    }
+    // Leave one out within the calibration set (a fit on several experiments): each of its
+    // experiments is predicted by the base and the extended model both refitted on the others, each
+    // from one Gauss-Newton step on the others' rows, so that neither side has seen it.
+    if (n_calibration >= 2) {
+      for (std::size_t left = 0; left < n_calibration; ++left) {
+        std::vector<Experiment> others;
+        std::vector<std::string> other_ids;
+        for (std::size_t e = 0; e < n_calibration; ++e)
+          if (e != left) others.push_back(experiments[e]), other_ids.push_back(experiments[e].id);
+        const std::vector<Eigen::Index> rows = rows_of(out.screening.residual_names, other_ids, experiments.size());
+        FitSpec base_spec = fs, extended_spec = fs;
+        base_spec.fit = fit.fitted;
+        base_spec.start = step_start(rows, false);
+        extended_spec.start = step_start(rows, true);
+        say("leaving " + experiments[left].id + " out: the base and the extended model refitted on " + nlohmann::json(other_ids).dump());
+        const FitResult base_without = run_fit(database, others, base_spec);
+        account(base_without);
+        const FitResult extended_without = run_fit(database, others, extended_spec);
+        account(extended_without);
+        say("predicting " + experiments[left].id + " with both");
+        SeedRuns before = simulate_seed_pairs(database, experiments[left], base_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+        landed(before);
+        SeedRuns after = simulate_seed_pairs(database, experiments[left], extended_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+        landed(after);
+        conf.held_out.push_back(compare_held_out(as_read_by(experiments[left], base_without.best), as_read_by(experiments[left], extended_without.best),
+                                                 objective_spec, before.runs, after.runs, other_ids));
+        const HeldOutComparison& h = conf.held_out.back();
+        conf.chi2_gain += h.chi2_gain;
+        half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+      }
     }
     conf.gain_low = conf.chi2_gain - std::sqrt(half_width_squared), conf.gain_high = conf.chi2_gain + std::sqrt(half_width_squared);
     CauseSummary s{c.label(), c.parameter, conf.value, conf.low, conf.high};

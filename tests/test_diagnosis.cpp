@@ -10,7 +10,9 @@
 // for 45); the offset is refitted to 0.214 [0.109, 0.319] and the held-out chi2 falls from 31.6 to
 // 12.4 (gain 95 % [8.1, 30.4]). Since 2026-12-21 the offset's value comes from the calibration
 // set's rows alone (before, the held-out rows leaked into the value that predicted them):
-// 0.161 [-0.017, 0.339], held-out chi2 from 31.8 to 16.8 (gain 95 % [8.6, 21.2]). With the roles swapped (fitted on the graded mix) the offset is
+// 0.161 [-0.017, 0.339], held-out chi2 from 31.8 to 16.8 (gain 95 % [8.6, 21.2]). Since 2026-12-22 the
+// offset is searched with E and sigma_w (the record read at each point): it stays at 0.161, its interval
+// the fit's, [-0.010, 0.333]; held-out chi2 from 31.3 to 15.6 (gain 95 % [8.7, 22.7]). With the roles swapped (fitted on the graded mix) the offset is
 // named too, but the held-out equal spheres' seeds 1-4 break 16 % at the truth where the data's
 // break 11 % (2.5 sd), so their Bg hides the better curve: 100 spheres are a noisy judge.
 
@@ -34,7 +36,7 @@ fs::path shared_cache() {
   return dir;
 }
 
-ugm::FitRecord base_fit(const fs::path& dir, const ugm::Experiment& data, const ugm::RunOptions& run) {
+ugm::FitRecord base_fit(const fs::path& dir, const std::vector<ugm::Experiment>& data, const ugm::RunOptions& run) {
   ugm::FitSpec spec;
   spec.fit = {"E_GPa", "sigma_w_MPa"};
   spec.start.set("sigma_w_MPa", 200.0);
@@ -73,7 +75,7 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth) {
   PlantedCase c{ugm::load_experiment((dir / "mini_graded").string()), ugm::load_experiment((dir / "mini_crush").string()), {}, {}};
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
-  c.fit = base_fit(dir, c.spheres, run);  // the base model: the record read as it is
+  c.fit = base_fit(dir, {c.spheres}, run);  // the base model: the record read as it is
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
   return c;
@@ -153,7 +155,7 @@ TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model ma
   const ugm::Experiment spheres = ugm::load_experiment((dir / "mini_crush").string());
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
-  const ugm::FitRecord fit = base_fit(dir, spheres, run);
+  const ugm::FitRecord fit = base_fit(dir, {spheres}, run);
   ugm::DiagnosisSpec spec;
   spec.run = run;
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {spheres}, spec);
@@ -200,4 +202,34 @@ TEST_CASE("an extended fit searches an instrument's parameter with the base ones
   const std::size_t top = read.levels_N.size() - 1;
   CHECK(as_recorded.compression_mean_m[top] - read.compression_mean_m[top] ==
         Approx(1e-6 * fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
+}
+
+TEST_CASE("with several calibration experiments and none held out, diagnose leaves each out in turn, both models refitted on the other", "[diagnosis][simulation]") {
+  // The base model fitted on both mini experiments together, a seating offset planted: nothing is
+  // held out, so each experiment is predicted by the base and the extended model both refitted on
+  // the other alone (here by their Gauss-Newton steps, --refit-max-evals 0, to keep the test short).
+  // Measured when written with refits of 10 evaluations: the offset named, 0.342, held-out chi2 from
+  // 61.5 to 46.7, gain 95 % [-8.7, 38.4], so not a cause: the equal spheres, predicted from the
+  // graded mix, are a noisy judge (100 spheres; see the seating test above).
+  const fs::path dir = ugm::test::scratch("diagnosis_leave_one_out");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.instrument = "miscalibrated";
+  truth.parameters.set("seating_offset_mm", 0.3);
+  PlantedCase c = planted_case(dir, truth);
+  c.fit = base_fit(dir, {c.spheres, c.graded}, c.spec.run);
+  c.spec.refit_max_evals = 0;
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", c.fit, {c.spheres, c.graded}, c.spec);
+  INFO(d.verdict.text);
+  CHECK(d.calibration == std::vector<std::string>{"mini_crush", "mini_graded"});
+  CHECK(d.held_out.empty());
+  REQUIRE_FALSE(d.confirmations.empty());
+  const ugm::CandidateConfirmation& named = d.confirmations.front();
+  CHECK(named.candidate.parameter == "seating_offset_mm");
+  REQUIRE(named.held_out.size() == 2);
+  CHECK(named.held_out[0].experiment == "mini_crush");
+  CHECK(named.held_out[0].fitted_on == std::vector<std::string>{"mini_graded"});
+  CHECK(named.held_out[1].experiment == "mini_graded");
+  CHECK(named.held_out[1].fitted_on == std::vector<std::string>{"mini_crush"});
+  CHECK(named.held_out[1].chi2_gain > 0.0);  // the offset fitted on the equal spheres predicts the graded mix better
+  CHECK(named.chi2_gain == Approx(named.held_out[0].chi2_gain + named.held_out[1].chi2_gain));
 }
