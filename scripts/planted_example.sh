@@ -6,43 +6,46 @@
 # (next_sieve_share 0.4; the base model's is 1). Then the base model is fitted to the planted
 # single_35kN as the main job fits single_35kN, and `diagnose` runs over the four with K = 2.
 # Nothing tells diagnose what was planted; each dataset's provenance records it. A run or a
-# packing already recorded (the database and cache given) is reused, so the script may be
-# stopped and started again.
+# packing already recorded (the database and cache given) is reused, and a dataset or fit already
+# made is kept, so the script may be stopped and started again.
 #
 # Cost on the 2-core VM: the three dense packings (shared by both dense experiments) and six
-# dense runs, about 35-60 min; the fit about 2 min; the diagnosis's 112 runs (56 dense) about
-# 90-100 min through its run queue; the extended fit and its held-out predictions about 10 min.
+# dense runs, about 45 min (dense_50kN may be made beside dense_35kN: 28 min); the fit about 3 min;
+# the diagnosis's 112 runs (56 dense) about 2 hours through its run queue on a quiet machine; the
+# extended fit and its held-out predictions about 15 min more.
 #
-# usage: scripts/planted_example.sh UGMCALIB WORK_DIR [CACHE_DIR]
-#   writes WORK_DIR/experiments/planted_fragments_<id>/, WORK_DIR/results/ (the fit and the
-#   diagnosis report) and WORK_DIR/runs.sqlite; copy the first two into experiments/ and
-#   results/ once it is done.
+# usage: [DB=FILE] scripts/planted_example.sh UGMCALIB WORK_DIR [CACHE_DIR]
+#   writes WORK_DIR/experiments/planted_fragments/<id>/, WORK_DIR/results/ (the fit and the
+#   diagnosis report) and the database DB (default WORK_DIR/runs.sqlite). WORK_DIR "." (the
+#   repository) makes the shipped files in place, their paths relative.
 set -euo pipefail
 cli=$1
-work=$2
+work=${2%/}
 cache=${3:-$work/cache}
-mkdir -p "$work/experiments" "$work/results" "$cache"
-db=$work/runs.sqlite
+prefix=$work/
+[ "$work" = "." ] && prefix=
+data=${prefix}experiments/planted_fragments
+results=${prefix}results
+db=${DB:-${prefix}runs.sqlite}
+mkdir -p "$data" "$results" "$cache"
 planted=(--fragments split --next-sieve-share 0.4)
 say() { echo "[$(date -u +%H:%M:%S)] $*"; }
 
 for id in single_35kN single_20kN dense_35kN dense_50kN; do
-  out=$work/experiments/planted_fragments_$id
+  out=$data/$id
   if [ -f "$out/experiment.json" ]; then say "$out exists: kept"; continue; fi
   say "synth $id with ${planted[*]}"
   "$cli" synth --experiment "$id" "${planted[@]}" --cache "$cache" --out "$out"
 done
 
-fit=$work/results/fit_planted_fragments_single_35kN.json
+fit=$results/fit_planted_fragments_single_35kN.json
 if [ ! -f "$fit" ]; then
   say "fit of the base model on the planted single_35kN"
-  "$cli" fit --experiment "$work/experiments/planted_fragments_single_35kN" --name planted_fragments_single_35kN \
-    --db "$db" --cache "$cache" --out "$work/results"
+  "$cli" fit --experiment "$data/single_35kN" --name planted_fragments_single_35kN --db "$db" --cache "$cache" --out "$results"
 fi
 
 say "diagnose over the four planted experiments, K = 2"
 "$cli" diagnose --params "$fit" \
-  --experiment "$work/experiments/planted_fragments_single_35kN" --experiment "$work/experiments/planted_fragments_single_20kN" \
-  --experiment "$work/experiments/planted_fragments_dense_35kN" --experiment "$work/experiments/planted_fragments_dense_50kN" \
-  --seeds 2 --db "$db" --cache "$cache" --out "$work/results" --name planted_fragments
-say "done: $work/results/diagnosis_planted_fragments.md"
+  --experiment "$data/single_35kN" --experiment "$data/single_20kN" --experiment "$data/dense_35kN" --experiment "$data/dense_50kN" \
+  --seeds 2 --db "$db" --cache "$cache" --out "$results" --name planted_fragments
+say "done: $results/diagnosis_planted_fragments.md"
