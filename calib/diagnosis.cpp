@@ -368,14 +368,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     fs.jacobian_step_relative = spec.jacobian_step_relative;
     const double linear_low = base_value + on_calibration.step - z95 * on_calibration.step_stderr;
     const double linear_high = base_value + on_calibration.step + z95 * on_calibration.step_stderr;
-    if (c.role == "instrument") {
-      // Searched with the base parameters, each point reading the record its own way (no run of its
-      // own). Until 2026-12-22 the step's value stood and only the base parameters were refitted
-      // under it: where the base fit had taken most of the error into E (a compliance error), one
-      // linear step from there gave back half of it.
-      fs.fit.push_back(c.parameter);
-      conf.interval_method = "the extended fit's linearised 95 % interval (the record read again at each value of the instrument's parameter)";
-    } else if (is_whole_number_parameter(c.parameter)) {
+    if (is_whole_number_parameter(c.parameter)) {
       // A count cannot be searched continuously: the base parameters refitted at the count the
       // step rounds to, its interval the linear one widened to whole numbers.
       conf.value = start.value(c.parameter);
@@ -383,8 +376,14 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       conf.high = std::min(d->physical.upper, std::ceil(linear_high));
       conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the calibration set's score's linear 95 % interval widened to whole numbers";
     } else {
+      // Searched with the base parameters. An instrument's parameter too: each point reads the record
+      // its own way (no run of its own). Until 2026-12-22 an instrument's step value stood and only
+      // the base parameters were refitted under it: where the base fit had taken most of the error
+      // into E (a compliance error), one linear step from there gave back half of it.
       fs.fit.push_back(c.parameter);
-      conf.interval_method = "the extended fit's linearised 95 % interval";
+      conf.interval_method = c.role == "instrument"
+                                 ? "the extended fit's linearised 95 % interval (the record read again at each value of the instrument's parameter)"
+                                 : "the extended fit's linearised 95 % interval";
     }
     fs.start = start;
     auto account = [&](const FitResult& f) {
