@@ -3,8 +3,9 @@
 // and LAMMPS compress in ../shared/peers/ (D_settled_particles.csv), so the figure stands beside
 // theirs in ../shared/peers/RESULTS.md. Not a test.
 //
-// usage: bench_compression [PACKING.csv] [STEPS] [THREADS,...] [ROUNDS]   (also: any packing file of
-//        ours; defaults 2000 steps, threads 1,2,2a, 5 rounds; speed-ups are against the first count).
+// usage: bench_compression [PACKING.csv] [STEPS] [THREADS,...] [ROUNDS] [SKIN_MM]   (also: any packing
+//        file of ours; defaults 2000 steps, threads 1,2,2a, 5 rounds, the skin of a compression test;
+//        speed-ups are against the first count).
 //        A count N is a fixed team of N threads; Na lets the engine fall back to one thread while
 //        that measures faster, as every run does (core/thread_tuner.hpp). For the busy-machine
 //        figure run it beside a process that keeps one core busy: `yes > /dev/null & bench_compression; kill %1`.
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
     }
     thread_counts.push_back({threads, adaptive, std::to_string(threads) + (adaptive ? " adaptive" : "")});
   }
+  const double skin_mm = argc > 5 ? std::atof(argv[5]) : 0.0;
+  if (argc > 5 && !(skin_mm > 0.0)) {
+    std::fprintf(stderr, "bench_compression: skin %s mm: a positive number expected\n", argv[5]);
+    return 2;
+  }
   const ugm::Packing packing = ugm::read_packing_csv(file);
   std::printf("machine: %s, %u hardware threads; build %s\n", ugm::bench::cpu_model().c_str(), std::thread::hardware_concurrency(),
               ugm::build_version());
@@ -84,14 +90,16 @@ int main(int argc, char** argv) {
     ugm::MaterialParameters material;
     // The head starts 0.1 mm into the top layer and moves down at 20 mm/s, as the peers' D case.
     auto system = std::make_unique<ugm::DemSystem>(std::move(particles), material, ugm::Mould{0.05, top - 0.1e-3, -20e-3, true},
-                                                   std::min(1e-3, 0.25 * d_min));
+                                                   skin_mm > 0.0 ? 1e-3 * skin_mm : ugm::creeping_skin_m(d_min));
     ugm::SeededRandom random(1);
     std::vector<double> quantiles(packing.radius_m.size());
     for (double& u : quantiles) u = random.uniform_open();
     system->enable_failure(failure, weakening, quantiles);
     system->set_threads(threads.threads, threads.adaptive);
     const auto dt = ugm::stable_time_step(system->particles(), material);
-    if (cases.empty()) std::printf("time step %.3g s (safety %.2f); %d rounds of %ld steps per thread count, interleaved\n", dt.time_step_s, dt.safety_factor, repeats, steps);
+    if (cases.empty())
+      std::printf("time step %.3g s (safety %.2f); skin %.3g mm; %d rounds of %ld steps per thread count, interleaved\n", dt.time_step_s,
+                  dt.safety_factor, 1e3 * system->skin_m(), repeats, steps);
     for (int k = 0; k < 200; ++k) system->step(dt.time_step_s);  // warm up
     cases.push_back({threads, std::move(system), dt.time_step_s, {}});
   }
@@ -109,8 +117,8 @@ int main(int argc, char** argv) {
     std::sort(c.seconds.begin(), c.seconds.end());
     const double best = n * steps / c.seconds.front(), median = n * steps / c.seconds[c.seconds.size() / 2];
     if (first_best == 0.0) first_best = best, first_median = median;
-    std::printf("threads %s: particle-steps/s best %.3g, median %.3g (%.1f us/step best); %zu contacts, %llu rebuilds, head force %.1f N",
-                c.threads.label.c_str(), best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(),
+    std::printf("threads %s: particle-steps/s best %.3g, median %.3g (%.1f us/step best); %zu contacts, %zu candidate pairs, %llu rebuilds, head force %.1f N",
+                c.threads.label.c_str(), best, median, 1e6 * c.seconds.front() / steps, c.system->contact_count(), c.system->candidate_pair_count(),
                 static_cast<unsigned long long>(c.system->neighbour_rebuilds()), c.system->wall_forces().head_N);
     if (c.threads.adaptive)
       std::printf("; one thread chosen in %d of %d probes, the team given up between probes %d times", c.system->thread_tuner().chose_one(),

@@ -27,12 +27,13 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 }  // namespace
 
-// An open wall contact loses its history (MODEL.md §3). Most particles touch no wall in most steps:
-// the record is written only when its flag says there is something to clear.
+// An open wall contact loses its history (MODEL.md §3), and its force leaves the wall's sums. The
+// caller calls only where the flag says there is something to clear: most particles touch no wall
+// in most steps, and the step's particle loop then reads one byte per wall.
 void DemSystem::clear_wall_contact(int wall, std::uint32_t i) {
-  if (!wall_has_history_[wall][i]) return;
   walls_[wall][i] = WallContact{};
   wall_has_history_[wall][i] = 0;
+  wall_normal_force_[wall][i] = 0.0;
 }
 
 DemSystem::DemSystem(Particles particles, const MaterialParameters& material, const Mould& mould, double skin_m)
@@ -48,6 +49,8 @@ DemSystem::DemSystem(Particles particles, const MaterialParameters& material, co
   const std::size_t n = particles_.size();
   engine_index_.assign(n, 0);
   for (std::uint32_t k = 0; k < n; ++k) engine_index_[original_index_[k]] = k;
+  inverse_mass_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) inverse_mass_[i] = 1.0 / particles_.mass[i];
   for (auto& wall : walls_) wall.assign(n, WallContact{});
   for (auto& flags : wall_has_history_) flags.assign(n, 0);
   wall_radius_factor_.assign(n, 0.0);
@@ -132,6 +135,8 @@ void DemSystem::forget_contact_histories() {
   for (auto& wall : walls_)
     for (auto& contact : wall) contact = WallContact{};
   for (auto& flags : wall_has_history_) std::fill(flags.begin(), flags.end(), 0);
+  // A wall force is non-zero only where its flag is set (the particle loop clears by the flag).
+  for (auto& forces : wall_normal_force_) std::fill(forces.begin(), forces.end(), 0.0);
   for (auto& pair : hertz_pairs_) pair.shear_m.setZero();
 }
 
@@ -225,7 +230,7 @@ inline double DemSystem::wall_overlap(std::uint32_t i, int wall) const {
 }
 
 template <bool hertz>
-DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum) {
+DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double overlap, double dt_s) {
   const Particles& p = particles_;
   Eigen::Vector3d normal;  // from the wall into the particle
   Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
@@ -248,8 +253,7 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
     contact.normal_force_N = h.normal_force_N;
     contact.breaks = p.may_fracture[i] && failure_ &&
                      reaches_critical_force(h.normal_force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
-    force_sum += h.normal_force_N * normal + h.tangential_force_N;
-    return {h.normal_force_N, contact.breaks};
+    return {h.normal_force_N * normal + h.tangential_force_N, h.normal_force_N, contact.breaks};
   }
   const NormalLaw& law = wall_laws_[i];
   const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m});
@@ -263,8 +267,7 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
   contact.tangential_stiffness = t.history.stiffness_N_per_m;
   contact.breaks = p.may_fracture[i] && failure_ &&
                    reaches_critical_force(n.force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
-  force_sum += n.force_N * normal + contact.tangential_N;
-  return {n.force_N, contact.breaks};
+  return {n.force_N * normal + contact.tangential_N, n.force_N, contact.breaks};
 }
 
 template <bool hertz>
@@ -355,21 +358,23 @@ void DemSystem::compute_forces_of(double dt_s) {
     for (long li = first; li < last; ++li) {
       const std::uint32_t i = static_cast<std::uint32_t>(li);
       Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
+      // Without a branch on the sign: a particle's entries run j-roles then i-roles in counts that
+      // vary from particle to particle, and the branch mispredicted about once a particle. Adding
+      // (-1) f is subtracting f, bit for bit.
       for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
         const std::int32_t e = incidence_[k];
-        if (e > 0)
-          force += pair_force_on_i_[static_cast<std::size_t>(e - 1)];
-        else
-          force -= pair_force_on_i_[static_cast<std::size_t>(-e - 1)];
+        const std::int32_t negative = e >> 31;  // -1 where the particle is the pair's j, else 0
+        const std::size_t pair = static_cast<std::size_t>((e ^ negative) - negative - 1);
+        force += static_cast<double>(negative | 1) * pair_force_on_i_[pair];
       }
       for (int wall = 0; wall < wall_count; ++wall) {
         const double overlap = wall_overlap(i, wall);
         if (overlap <= 0.0) {
-          clear_wall_contact(wall, i);
-          wall_normal_force_[wall][i] = 0.0;
+          if (wall_has_history_[wall][i]) clear_wall_contact(wall, i);
           continue;
         }
-        const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s, force);
+        const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s);
+        force += touch.force_N;
         any_break |= touch.breaks;
         wall_normal_force_[wall][i] = touch.normal_force_N;
       }
@@ -469,7 +474,7 @@ void DemSystem::step(double dt_s) {
     double largest_sq = 0.0;
     for (long li = first; li < last; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
-      const double inverse_mass = 1.0 / p.mass[i];
+      const double inverse_mass = inverse_mass_[i];
       // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
       p.vx[i] += kick_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
       p.vy[i] += kick_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;

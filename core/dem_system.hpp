@@ -130,6 +130,8 @@ class DemSystem {
   double time_s() const { return time_s_; }
   std::uint64_t steps() const { return steps_; }
   std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+  std::size_t candidate_pair_count() const { return pair_i_.size(); }  // within r_i + r_j + skin at the last build
+  double skin_m() const { return skin_m_; }
   const WallForces& wall_forces() const { return wall_forces_; }
   const std::vector<FractureEvent>& fractures() const { return fractures_; }
   std::size_t contact_count() const;  // pairs and walls with positive overlap
@@ -166,8 +168,10 @@ class DemSystem {
     bool breaks = false;
     Eigen::Vector3d shear_m = Eigen::Vector3d::Zero();  // the Hertz-Mindlin model's shear displacement
   };
-  // What a wall contact gives the particle loop, so it need not read the record back.
+  // What a wall contact gives the particle loop, so it need not read the record back. The force
+  // is returned, not added through a reference, so the loop's sum stays in registers.
   struct WallTouch {
+    Eigen::Vector3d force_N;       // on the particle: normal and tangential
     double normal_force_N = 0.0;
     bool breaks = false;
   };
@@ -196,12 +200,15 @@ class DemSystem {
   // case (no contact) costs no call; wall_contact then does the contact's work.
   double wall_overlap(std::uint32_t i, int wall) const;
   template <bool hertz>
-  WallTouch wall_contact(std::uint32_t i, int wall, double overlap, double dt_s, Eigen::Vector3d& force_sum);
+  WallTouch wall_contact(std::uint32_t i, int wall, double overlap, double dt_s);
   void clear_wall_contact(int wall, std::uint32_t i);
 
   Particles particles_;  // in the engine's (spatial) order
   // original_index_[engine index] = the caller's index; engine_index_ the inverse.
   std::vector<std::uint32_t> original_index_, engine_index_;
+  // 1 / mass, in the engine's order: the engine never changes a mass, and a division per particle
+  // per step cost more than the kick it serves.
+  std::vector<double> inverse_mass_;
   mutable Particles caller_view_;  // particles_ in the caller's order, for particles()
   mutable bool caller_view_current_ = false;
   // Pair indices ordered by the pair's particles in the caller's order: the order of the sums

@@ -6,13 +6,8 @@
 
 namespace ugm {
 
-namespace {
-double pow_three_halves(double x) { return x * std::sqrt(x); }
-double pow_two_thirds(double x) {
-  const double c = std::cbrt(x);
-  return c * c;
-}
-}  // namespace
+using normal_law_detail::pow_three_halves;
+using normal_law_detail::pow_two_thirds;
 
 NormalLaw::NormalLaw(double effective_radius_m, double effective_modulus_Pa,
                      const NormalLawConstants& constants)
@@ -33,54 +28,6 @@ NormalLaw::NormalLaw(double effective_radius_m, double effective_modulus_Pa,
   plastic_onset_force_N_ = kp_ * pow_three_halves(hertz_depth_at_plastic);
   // eq. 10: the plastic line is tangent to the Hertz curve at hL (slope continuity).
   plastic_slope_N_per_m_ = 1.5 * kp_ * std::sqrt(hertz_depth_at_plastic);
-}
-
-double NormalLaw::loading_force(double overlap_m) const {
-  if (overlap_m <= 0.0) return 0.0;
-  if (overlap_m <= asperity_overlap_m_) return asperity_slope_N_per_m_ * overlap_m;  // eq. 4
-  if (overlap_m <= plastic_overlap_m_)
-    return kp_ * pow_three_halves(overlap_m - hertz_offset_m_);  // eq. 6
-  return plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
-}
-
-double NormalLaw::loading_stiffness(double overlap_m) const {
-  if (overlap_m <= 0.0) return 0.0;
-  if (overlap_m < asperity_overlap_m_) return asperity_slope_N_per_m_;
-  if (overlap_m <= plastic_overlap_m_) return 1.5 * kp_ * std::sqrt(overlap_m - hertz_offset_m_);
-  return plastic_slope_N_per_m_;
-}
-
-double NormalLaw::permanent_overlap(double max_overlap_m) const {
-  return max_overlap_m - pow_two_thirds(loading_force(max_overlap_m) / kp_);
-}
-
-NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory history) const {
-  if (overlap_m <= 0.0) return {0.0, 0.0, NormalHistory{}, true, 0.0};
-  auto off_hertz = [this](double force) { return kp_two_thirds_ * std::cbrt(force); };
-  if (overlap_m >= history.max_overlap_m) {
-    const NormalHistory reached{overlap_m};
-    if (overlap_m <= asperity_overlap_m_) {
-      const double force = asperity_slope_N_per_m_ * overlap_m;  // eq. 4
-      return {force, asperity_slope_N_per_m_, reached, true, off_hertz(force)};
-    }
-    if (overlap_m <= plastic_overlap_m_) {
-      const double depth = overlap_m - hertz_offset_m_;
-      const double root = std::sqrt(depth);
-      return {kp_ * depth * root, 1.5 * kp_ * root, reached, true, kp_ * root};  // eq. 6
-    }
-    const double force = plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
-    return {force, plastic_slope_N_per_m_, reached, true, off_hertz(force)};
-  }
-  const double permanent = permanent_overlap(history.max_overlap_m);
-  if (permanent <= 0.0) {
-    // Only inside the asperity regime: the contact is reversible and follows the loading line.
-    const double force = loading_force(overlap_m);
-    return {force, loading_stiffness(overlap_m), history, true, off_hertz(force)};
-  }
-  if (overlap_m <= permanent) return {0.0, 0.0, history, false, 0.0};
-  const double depth = overlap_m - permanent;
-  const double root = std::sqrt(depth);
-  return {kp_ * depth * root, 1.5 * kp_ * root, history, false, kp_ * root};
 }
 
 double NormalLaw::elastic_energy_J(double overlap_m, NormalHistory history) const {

@@ -3,7 +3,17 @@
 // regime and a linear plastic regime on loading; a Hertzian branch through the largest overlap
 // reached on unloading and reloading.
 
+#include <cmath>
+
 namespace ugm {
+
+namespace normal_law_detail {
+inline double pow_three_halves(double x) { return x * std::sqrt(x); }
+inline double pow_two_thirds(double x) {
+  const double c = std::cbrt(x);
+  return c * c;
+}
+}  // namespace normal_law_detail
 
 // The paper's constants, scaled with R0 as in eqs. 5 and 11. Named once here so no law carries
 // a bare number.
@@ -74,5 +84,55 @@ class NormalLaw {
   double plastic_onset_force_N_;
   double plastic_slope_N_per_m_;
 };
+
+// The laws' step, here so the engine's pair loop inlines it: a call per contact and its returned
+// record were a tenth of a step.
+inline double NormalLaw::loading_force(double overlap_m) const {
+  if (overlap_m <= 0.0) return 0.0;
+  if (overlap_m <= asperity_overlap_m_) return asperity_slope_N_per_m_ * overlap_m;  // eq. 4
+  if (overlap_m <= plastic_overlap_m_)
+    return kp_ * normal_law_detail::pow_three_halves(overlap_m - hertz_offset_m_);  // eq. 6
+  return plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
+}
+
+inline double NormalLaw::loading_stiffness(double overlap_m) const {
+  if (overlap_m <= 0.0) return 0.0;
+  if (overlap_m < asperity_overlap_m_) return asperity_slope_N_per_m_;
+  if (overlap_m <= plastic_overlap_m_) return 1.5 * kp_ * std::sqrt(overlap_m - hertz_offset_m_);
+  return plastic_slope_N_per_m_;
+}
+
+inline double NormalLaw::permanent_overlap(double max_overlap_m) const {
+  return max_overlap_m - normal_law_detail::pow_two_thirds(loading_force(max_overlap_m) / kp_);
+}
+
+inline NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory history) const {
+  if (overlap_m <= 0.0) return {0.0, 0.0, NormalHistory{}, true, 0.0};
+  auto off_hertz = [this](double force) { return kp_two_thirds_ * std::cbrt(force); };
+  if (overlap_m >= history.max_overlap_m) {
+    const NormalHistory reached{overlap_m};
+    if (overlap_m <= asperity_overlap_m_) {
+      const double force = asperity_slope_N_per_m_ * overlap_m;  // eq. 4
+      return {force, asperity_slope_N_per_m_, reached, true, off_hertz(force)};
+    }
+    if (overlap_m <= plastic_overlap_m_) {
+      const double depth = overlap_m - hertz_offset_m_;
+      const double root = std::sqrt(depth);
+      return {kp_ * depth * root, 1.5 * kp_ * root, reached, true, kp_ * root};  // eq. 6
+    }
+    const double force = plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
+    return {force, plastic_slope_N_per_m_, reached, true, off_hertz(force)};
+  }
+  const double permanent = permanent_overlap(history.max_overlap_m);
+  if (permanent <= 0.0) {
+    // Only inside the asperity regime: the contact is reversible and follows the loading line.
+    const double force = loading_force(overlap_m);
+    return {force, loading_stiffness(overlap_m), history, true, off_hertz(force)};
+  }
+  if (overlap_m <= permanent) return {0.0, 0.0, history, false, 0.0};
+  const double depth = overlap_m - permanent;
+  const double root = std::sqrt(depth);
+  return {kp_ * depth * root, 1.5 * kp_ * root, history, false, kp_ * root};
+}
 
 }  // namespace ugm
