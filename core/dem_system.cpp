@@ -276,13 +276,23 @@ int DemSystem::pair_forces(double dt_s) {
   const long pair_count = static_cast<long>(pairs_.size());
   const auto either = [](int a, int b) { return a | b; };
   return pair_loop_.run(step_threads_, pair_count, 0, either, [&](long first, long last) {
+    // The scan reads the arrays through pointers taken once: the loop stores bytes (the flags),
+    // which may alias anything, so through the vectors the compiler fetched every array's address
+    // again for each candidate.
+    const double* const x = p.x.data();
+    const double* const y = p.y.data();
+    const double* const z = p.z.data();
+    const double* const radius = p.radius.data();
+    const std::uint32_t* const first_of_pair = pair_i_.data();
+    const std::uint32_t* const second_of_pair = pair_j_.data();
+    std::uint8_t* const flags_of_pair = pair_flags_.data();
     int any_break = 0;
     for (long k = first; k < last; ++k) {
       const std::size_t pk = static_cast<std::size_t>(k);
-      const std::uint32_t i = pair_i_[pk], j = pair_j_[pk];
-      const double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
+      const std::uint32_t i = first_of_pair[pk], j = second_of_pair[pk];
+      const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
       const double distance_sq = dx * dx + dy * dy + dz * dz;
-      const double reach = p.radius[i] + p.radius[j];
+      const double reach = radius[i] + radius[j];
       if (distance_sq >= reach * reach) {
         // Open: deleted with its history (MODEL.md §3); the record stays as a candidate. The
         // Hertz-Mindlin shear is not cleared: LIGGGHTS 3.8 clears a pair's history only in
@@ -290,14 +300,14 @@ int DemSystem::pair_forces(double dt_s) {
         // so never), and fix contacthistory carries a pair's history across neighbour rebuilds
         // while the pair stays a neighbour. A pair that parts and touches again within the skin so
         // resumes with its old shear; found by tracing the D packing (step 29, README).
-        if (pair_flags_[pk] != 0) {
+        if (flags_of_pair[pk] != 0) {
           PairContact& c = pairs_[pk];
           c.max_overlap_m = 0.0;
           c.tangential_N.setZero();
           c.tangential_stiffness = 0.0;
           c.normal_force_N = 0.0;
           pair_force_on_i_[pk].setZero();
-          pair_flags_[pk] = 0;
+          flags_of_pair[pk] = 0;
         }
         continue;
       }
@@ -332,7 +342,7 @@ int DemSystem::pair_forces(double dt_s) {
         flags |= (breaks_i ? pair_breaks_i : 0) | (breaks_j ? pair_breaks_j : 0);
         any_break |= breaks_i | breaks_j;
       }
-      pair_flags_[pk] = flags;
+      flags_of_pair[pk] = flags;
     }
     return any_break;
   });
@@ -354,18 +364,25 @@ void DemSystem::compute_forces_of(double dt_s) {
   const double g = material_.gravity_m_per_s2;
   const auto either = [](int a, int b) { return a | b; };
   const int wall_breaks = particle_loop_.run(step_threads_, static_cast<long>(n), 0, either, [&](long first, long last) {
+    // Pointers taken once, as in the pair loop: the calls below for wall contacts would otherwise
+    // make the compiler fetch each array's address again.
+    const std::uint32_t* const incidence_start = incidence_start_.data();
+    const std::int32_t* const incidence = incidence_.data();
+    const Eigen::Vector3d* const pair_force_on_i = pair_force_on_i_.data();
+    const double* const mass = p.mass.data();
+    const double gravity = g, spring_dt_s = dt_s;  // copies: see the move loop (step)
     int any_break = 0;
     for (long li = first; li < last; ++li) {
       const std::uint32_t i = static_cast<std::uint32_t>(li);
-      Eigen::Vector3d force(0.0, 0.0, -p.mass[i] * g);
+      Eigen::Vector3d force(0.0, 0.0, -mass[i] * gravity);
       // Without a branch on the sign: a particle's entries run j-roles then i-roles in counts that
       // vary from particle to particle, and the branch mispredicted about once a particle. Adding
       // (-1) f is subtracting f, bit for bit.
-      for (std::uint32_t k = incidence_start_[i]; k < incidence_start_[i + 1]; ++k) {
-        const std::int32_t e = incidence_[k];
+      for (std::uint32_t k = incidence_start[i]; k < incidence_start[i + 1]; ++k) {
+        const std::int32_t e = incidence[k];
         const std::int32_t negative = e >> 31;  // -1 where the particle is the pair's j, else 0
         const std::size_t pair = static_cast<std::size_t>((e ^ negative) - negative - 1);
-        force += static_cast<double>(negative | 1) * pair_force_on_i_[pair];
+        force += static_cast<double>(negative | 1) * pair_force_on_i[pair];
       }
       for (int wall = 0; wall < wall_count; ++wall) {
         const double overlap = wall_overlap(i, wall);
@@ -373,7 +390,7 @@ void DemSystem::compute_forces_of(double dt_s) {
           if (wall_has_history_[wall][i]) clear_wall_contact(wall, i);
           continue;
         }
-        const WallTouch touch = wall_contact<hertz>(i, wall, overlap, dt_s);
+        const WallTouch touch = wall_contact<hertz>(i, wall, overlap, spring_dt_s);
         force += touch.force_N;
         any_break |= touch.breaks;
         wall_normal_force_[wall][i] = touch.normal_force_N;
@@ -471,19 +488,35 @@ void DemSystem::step(double dt_s) {
   const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
   const auto larger = [](double a, double b) { return std::max(a, b); };
   const double max_drift_sq = move_loop_.run(step_threads_, n, 0.0, larger, [&](long first, long last) {
+    // Everything through locals: the loop stores doubles, which may alias the captured ones, and
+    // reading those again each particle read the master thread's stack from the other core (its
+    // cache line shared with what the master writes there): 2 threads ran at x1.6 of one, not x1.9.
+    const double kick = kick_s, damping = zeta, decay = kept, step_s = dt_s;
+    double* const vx = p.vx.data();
+    double* const vy = p.vy.data();
+    double* const vz = p.vz.data();
+    double* const x = p.x.data();
+    double* const y = p.y.data();
+    double* const z = p.z.data();
+    const double* const fx = p.fx.data();
+    const double* const fy = p.fy.data();
+    const double* const fz = p.fz.data();
+    const double* const inverse_mass = inverse_mass_.data();
+    const double* const x_at_build = x_at_build_.data();
+    const double* const y_at_build = y_at_build_.data();
+    const double* const z_at_build = z_at_build_.data();
     double largest_sq = 0.0;
     for (long li = first; li < last; ++li) {
       const std::size_t i = static_cast<std::size_t>(li);
-      const double inverse_mass = inverse_mass_[i];
       // eqs. 1-2: local damping opposes the velocity with a fraction of the unbalanced force.
-      p.vx[i] += kick_s * (p.fx[i] - zeta * std::abs(p.fx[i]) * sign(p.vx[i])) * inverse_mass;
-      p.vy[i] += kick_s * (p.fy[i] - zeta * std::abs(p.fy[i]) * sign(p.vy[i])) * inverse_mass;
-      p.vz[i] += kick_s * (p.fz[i] - zeta * std::abs(p.fz[i]) * sign(p.vz[i])) * inverse_mass;
-      if (kept != 1.0) p.vx[i] *= kept, p.vy[i] *= kept, p.vz[i] *= kept;
-      p.x[i] += dt_s * p.vx[i];
-      p.y[i] += dt_s * p.vy[i];
-      p.z[i] += dt_s * p.vz[i];
-      const double ddx = p.x[i] - x_at_build_[i], ddy = p.y[i] - y_at_build_[i], ddz = p.z[i] - z_at_build_[i];
+      vx[i] += kick * (fx[i] - damping * std::abs(fx[i]) * sign(vx[i])) * inverse_mass[i];
+      vy[i] += kick * (fy[i] - damping * std::abs(fy[i]) * sign(vy[i])) * inverse_mass[i];
+      vz[i] += kick * (fz[i] - damping * std::abs(fz[i]) * sign(vz[i])) * inverse_mass[i];
+      if (decay != 1.0) vx[i] *= decay, vy[i] *= decay, vz[i] *= decay;
+      x[i] += step_s * vx[i];
+      y[i] += step_s * vy[i];
+      z[i] += step_s * vz[i];
+      const double ddx = x[i] - x_at_build[i], ddy = y[i] - y_at_build[i], ddz = z[i] - z_at_build[i];
       largest_sq = std::max(largest_sq, ddx * ddx + ddy * ddy + ddz * ddz);
     }
     return largest_sq;
