@@ -26,8 +26,14 @@ namespace ugm {
 namespace {
 
 int seeds_of(const FitRecord& fit, const DiagnosisSpec& spec) {
-  if (spec.seeds < 0) throw std::invalid_argument("diagnosis: --seeds " + std::to_string(spec.seeds) + ": expected a whole number >= 1");
-  return spec.seeds > 0 ? spec.seeds : fit.seeds;
+  if (spec.seeds < 0) throw std::invalid_argument("diagnosis: --seeds " + std::to_string(spec.seeds) + ": expected a whole number >= 2");
+  const int K = spec.seeds > 0 ? spec.seeds : fit.seeds;
+  // Every test's noise holds the seed scatter, and the held-out gain's interval is a jackknife over
+  // the seeds: one seed has neither.
+  if (K < 2)
+    throw std::invalid_argument("diagnosis: " + std::to_string(K) + " seed pair" + (spec.seeds > 0 ? " (--seeds)" : " (the fit's; give --seeds)") +
+                                ": at least 2 expected, since the seed scatter is part of every test's noise");
+  return K;
 }
 
 // The candidates asked for, checked before anything runs.
@@ -396,8 +402,12 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     if (candidate_searched) {
       const auto& row = conf.fit.json["parameters"][c.parameter];
       conf.value = row["value"].get<double>();
-      if (row["ci95"].is_array()) conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
-      else conf.low = d->search_lower, conf.high = d->search_upper;  // not identifiable: the whole range
+      if (row["ci95"].is_array()) {
+        conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
+      } else {
+        conf.low = d->search_lower, conf.high = d->search_upper;
+        conf.interval_method = "not identifiable from the calibration set: its whole search range (the extended fit could not tell it from the base parameters)";
+      }
     }
     double half_width_squared = 0.0;  // the experiments' jackknife intervals added in quadrature (one t, the same K)
     for (std::size_t e = n_calibration; e < experiments.size(); ++e) {

@@ -62,8 +62,11 @@ HeldOutComparison compare_held_out(const Experiment& read_before, const Experime
   out.chi2_gain = out.before.chi2 - out.after.chi2;
   out.gain_low = out.gain_high = out.chi2_gain;
   const std::size_t K = before.size();
-  if (K < 3) return out;  // a seed left out must leave a scatter behind
-  // The jackknife over the seeds: each seed pair left out of both sides at once.
+  if (K < 2) return out;  // (a diagnosis refuses K = 1)
+  // The jackknife over the seeds: each seed pair left out of both sides at once. The yardstick
+  // stays the one of all K, so K = 2 leaves one seed a side, and Student's t on one degree of
+  // freedom (12.7) makes that interval wide: honest, where taking the gain alone for both ends had
+  // let any positive gain count as beyond the seed noise.
   std::vector<double> gains;
   for (std::size_t k = 0; k < K; ++k) {
     std::vector<RunResult> b, a;

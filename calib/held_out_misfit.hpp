@@ -28,7 +28,7 @@ struct HeldOutComparison {
   std::vector<std::string> fitted_on;  // the experiments both models were fitted to
   PredictionMisfit before, after;      // the base model, the extended one
   double chi2_gain = 0.0;              // before.chi2 - after.chi2
-  double gain_low = 0.0, gain_high = 0.0;  // its 95 % jackknife interval over the seeds (K >= 3; else both the gain)
+  double gain_low = 0.0, gain_high = 0.0;  // its 95 % jackknife interval over the seeds (K >= 2)
   nlohmann::ordered_json to_json() const;
 };
 

@@ -212,6 +212,9 @@ add_test(NAME cli.diagnose_needs_the_calibration_experiment
 add_test(NAME cli.diagnose_rejects_a_fit_file_without_a_record
   COMMAND ${expect} 1 "fit_handmade.json: field 'fitted' missing; expected a fit result file"
           ${cli} diagnose --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_bad.sqlite)
+add_test(NAME cli.diagnose_rejects_one_seed
+  COMMAND ${expect} 1 "diagnosis: 1 seed pair \\(--seeds\\): at least 2 expected, since the seed scatter is part of every test's noise"
+          ${cli} diagnose --params ${record} --experiment ${handmade} --seeds 1 --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_bad.sqlite)
 add_test(NAME cli.diagnose_plan
   COMMAND ${expect} 0 "diagnosis plan: [0-9]+ parameter points, [0-9]+ DEM runs: 0 recorded, [0-9]+ to simulate, time unknown"
           ${cli} diagnose --params ${record} --experiment ${handmade} --plan --db ${CMAKE_CURRENT_BINARY_DIR}/diagnose_plan.sqlite)
