@@ -1,13 +1,15 @@
 // The signature of a fit's misfit, observable by observable and group by group: data the model
 // made at the same parameters miss nowhere beyond the noise; the same data against a model with E
 // a quarter of the truth miss on the curve first; the parameters' uncertainty, propagated, widens
-// the noise and shrinks every z.
+// the noise and shrinks every z. And the held-out comparison of two models on the same seeds has a
+// jackknife interval over them, from two seeds on.
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include "calib/calibration.hpp"
+#include "calib/held_out_misfit.hpp"
 #include "calib/misfit_signature.hpp"
 #include "calib/synthetic_lab.hpp"
 #include "tests/test_paths.hpp"
@@ -77,4 +79,20 @@ TEST_CASE("misfit signature: nothing beyond the noise at the truth, the curve wh
   CHECK(central.groups[0].statistic == uncertain.groups[0].statistic);
   CHECK_THROWS_WITH(ugm::misfit_signature(data, objective, soft_runs.runs, {{"E_GPa", 3.0, shifted.runs, {}}}, Eigen::MatrixXd(2, 2)),
                     Catch::Contains("1 parameter shifts for a covariance of 2 x 2"));
+
+  // The true E predicts the data better than E 12 GPa, on the same seeds: the held-out comparison's
+  // gain, with its jackknife interval over the seeds. Two seeds have one too (each seed's gain, t on
+  // one degree of freedom), wider than four's; it once was the gain alone at both ends.
+  const std::vector<ugm::RunResult> soft_two(soft_runs.runs.begin(), soft_runs.runs.begin() + 2);
+  const std::vector<ugm::RunResult> true_two(base.runs.begin(), base.runs.begin() + 2);
+  const ugm::HeldOutComparison four = ugm::compare_held_out(data, data, objective, soft_runs.runs, base.runs, {"mini_crush"});
+  const ugm::HeldOutComparison two = ugm::compare_held_out(data, data, objective, soft_two, true_two, {"mini_crush"});
+  INFO(four.to_json().dump() << "\n" << two.to_json().dump());
+  for (const ugm::HeldOutComparison* h : {&four, &two}) {
+    CHECK(h->chi2_gain > 0.0);
+    CHECK(h->gain_low < h->chi2_gain);
+    CHECK(h->gain_high > h->chi2_gain);
+    CHECK(h->chi2_gain - h->gain_low == Approx(h->gain_high - h->chi2_gain));
+  }
+  CHECK(two.gain_high - two.gain_low > four.gain_high - four.gain_low);
 }
