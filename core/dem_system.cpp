@@ -488,9 +488,8 @@ void DemSystem::step(double dt_s) {
   const double kick_s = velocities_are_current ? 0.5 * dt_s : dt_s;
   const auto larger = [](double a, double b) { return std::max(a, b); };
   const double max_drift_sq = move_loop_.run(step_threads_, n, 0.0, larger, [&](long first, long last) {
-    // Everything through locals: the loop stores doubles, which may alias the captured ones, and
-    // reading those again each particle read the master thread's stack from the other core (its
-    // cache line shared with what the master writes there): 2 threads ran at x1.6 of one, not x1.9.
+    // Everything through locals: the loop stores doubles, which may alias the captured ones, so the
+    // compiler read them again for each particle from the closure (on the master thread's stack).
     const double kick = kick_s, damping = zeta, decay = kept, step_s = dt_s;
     double* const vx = p.vx.data();
     double* const vy = p.vy.data();
