@@ -57,14 +57,24 @@ double parse_number(const std::string& text, const std::string& context) {
   return v;
 }
 
-// The command line's search: BOBYQA unless --algorithm says otherwise, its points by
-// default_max_evals (-1 until the algorithm and the fitted names are known). Gauss-Newton is not the
-// default: its intervals held the truth less often on small data (results/coverage-study.md).
+// The command line's search, resolved once the procedure is known ("" and -1 until then):
+// Gauss-Newton for the joint fit (the main job in 88 runs, its intervals as honest as BOBYQA's in the
+// coverage study, results/coverage-study.md), BOBYQA for the paper's stages as before; its points by
+// default_max_evals; the uncertainty's difference step 20 % of each value after Gauss-Newton, 10 %
+// after the others (command_line_jacobian_step).
 FitSpec command_line_fit_spec() {
   FitSpec spec;
+  spec.algorithm.clear();
   spec.max_evals = -1;
+  spec.jacobian_step_relative = -1.0;
   return spec;
 }
+
+// Bg counts whole fractures (a few of 492 spheres in single_35kN), so its slope over a 10 % step of
+// sigma_w is a difference of small counts: the same fit's standard error of sigma_w came out 35-50
+// MPa at one point moved by 1e-14, and 30-35 MPa with 20 % steps. BOBYQA's fits keep 10 %, so that
+// their recorded Jacobian runs are found again (and `diagnose` reuses them).
+double command_line_jacobian_step(const std::string& algorithm) { return algorithm == "gauss-newton" ? 0.20 : 0.10; }
 
 struct FitOptions {
   std::vector<std::string> experiments;
@@ -173,6 +183,8 @@ void run(FitOptions o, RunFarm* farm) {
     spec.start.value(name);  // unknown names fail here
     spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
   }
+  if (spec.algorithm.empty()) spec.algorithm = o.procedure == "paper" ? "bobyqa" : "gauss-newton";
+  if (spec.jacobian_step_relative < 0.0) spec.jacobian_step_relative = command_line_jacobian_step(spec.algorithm);
   if (spec.max_evals < 0) spec.max_evals = default_max_evals(spec.algorithm, o.procedure == "paper" ? 3 : spec.fit.size());
   spec.validate();
   for (const Experiment& e : experiments)
@@ -195,8 +207,10 @@ void run(FitOptions o, RunFarm* farm) {
               << ", K = " << spec.seeds << " seeds per point, at most " << spec.max_evals << " evaluations; runs in " << db.string() << "\n";
     progress = [&spec](const FitProgress& f) {
       const double per_eval = f.elapsed_s / std::max(1, f.evaluation);
-      // Gauss-Newton's budget holds its Jacobians; the others' central differences come after it.
-      const int jacobian = spec.algorithm == "gauss-newton" ? 0 : 2 * static_cast<int>(spec.fit.size()) + 1;
+      // Gauss-Newton's budget holds its Jacobians, and its uncertainty adds their mirrors; the others'
+      // central differences come after it.
+      const int fitted = static_cast<int>(spec.fit.size());
+      const int jacobian = spec.algorithm == "gauss-newton" ? fitted : 2 * fitted + 1;
       const int remaining = std::max(0, f.max_evaluations - f.evaluation) + jacobian;
       if (f.stage.find("stage 4") == 0) {  // the m scan: no objective, one point per candidate
         std::fprintf(stderr, "[%s, %d/%d done] %.0f s\n", f.stage.c_str(), f.evaluation, f.max_evaluations, f.elapsed_s);
@@ -304,14 +318,18 @@ void add_fit_command(CLI::App& app, RunFarm* farm) {
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs averaged per parameter point (common random numbers)")->capture_default_str();
   cmd->add_option("--algorithm", o->spec.algorithm,
                   "search: NLopt's bobyqa, sbplx, cobyla, neldermead on the sum of squares, or gauss-newton (least squares on the "
-                  "residuals, GSL's trust-region dogleg; fewer runs, see README)")
-      ->capture_default_str();
+                  "residuals, GSL's trust-region dogleg, central differences at its answer; the default, except bobyqa with "
+                  "--procedure paper)");
+  cmd->add_option("--jacobian-step", o->spec.jacobian_step_relative,
+                  "the uncertainty's (and Gauss-Newton's) difference step, a fraction of each value (of 5 % of its bounds near zero); "
+                  "default 0.2 with gauss-newton, 0.1 with the others");
   cmd->add_flag("--global", o->spec.global, "a global stage (DIRECT-L, half the evaluations) before the local search");
   cmd->add_option("--global-algorithm", o->spec.global_algorithm, "direct-l or crs2")->capture_default_str();
   cmd->add_option("--max-evals", o->spec.max_evals,
                   "most parameter points (each K simulations): 40 by default besides the Jacobian at the optimum; gauss-newton counts its "
                   "Jacobian points and takes at most 5 (n + 1) for n fitted parameters by default (the start, its Jacobian, four "
-                  "iterations; it stops once a step moves each parameter by less than one standard error)");
+                  "iterations; it stops once a step moves each parameter by less than one standard error), and the uncertainty "
+                  "adds n points, the mirrors of its last forward ones");
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);

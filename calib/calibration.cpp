@@ -78,6 +78,8 @@ void FitSpec::validate() const {
   start.validate();
   if (seeds < 1) throw std::invalid_argument("--seeds " + std::to_string(seeds) + ": expected K >= 1 seed pairs per parameter point");
   if (max_evals < 0) throw std::invalid_argument("--max-evals " + std::to_string(max_evals) + ": expected 0 (uncertainty at the start point only) or more");
+  if (!(jacobian_step_relative > 0.0 && jacobian_step_relative <= 0.5))
+    throw std::invalid_argument("--jacobian-step " + number_text(jacobian_step_relative) + ": expected a fraction of each value in (0, 0.5]");
   if (algorithm == "gauss-newton") {
     if (global) throw std::invalid_argument("--global: the global stage goes before a derivative-free local search (bobyqa, sbplx, cobyla, neldermead), not gauss-newton");
     if (max_evals > 0 && max_evals < static_cast<int>(fit.size()) + 1)
@@ -220,8 +222,9 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
     throw;
   }
 
-  // The answer and its uncertainty: central differences of the residuals around the optimum, or the
-  // Gauss-Newton search's forward differences there (recorded: nothing more is simulated).
+  // The answer and its uncertainty: central differences of the residuals around the optimum. After
+  // Gauss-Newton they are taken in the unit coordinates, so that one side of each is the search's
+  // own forward-difference point there (recorded: n points more, not 2n).
   const ModelParameters best = to_parameters(best_x);
   const JointObjective::Point& at_best = evaluate(best, "optimum");
   const Eigen::Index m_res = static_cast<Eigen::Index>(at_best.residuals.values.size());
@@ -230,13 +233,18 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   stage = "jacobian";
   for (std::size_t i = 0; i < n; ++i) {
     if (gauss_newton) {
-      // The search's own last Jacobian: forward differences at the point it ended on, recorded.
-      const std::vector<double> at = forward_difference_point(best_x, i, unit_step(i, best_x));
-      const ModelParameters moved = to_parameters(at);
-      const Residuals& r = evaluate(moved, "jacobian").residuals;
-      const double dp = moved.value(spec.fit[i]) - best.value(spec.fit[i]);
-      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (r.values[k] - at_best.residuals.values[k]) / dp;
-      steps[i] = std::abs(dp);
+      // The search's forward point and its mirror: a one-sided slope of a curve whose Bg moves by
+      // whole fractures was the larger part of Gauss-Newton's wider intervals (results/coverage-study.md).
+      const double h = unit_step(i, best_x);
+      const std::vector<double> ahead = forward_difference_point(best_x, i, h);
+      std::vector<double> behind = best_x;
+      behind[i] = ahead[i] > best_x[i] ? std::max(0.0, best_x[i] - h) : std::min(1.0, best_x[i] + h);
+      const ModelParameters plus = to_parameters(ahead), minus = to_parameters(behind);
+      const Residuals& rp = evaluate(plus, "jacobian").residuals;
+      const Residuals& rm = evaluate(minus, "jacobian").residuals;
+      const double dp = plus.value(spec.fit[i]) - minus.value(spec.fit[i]);
+      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / dp;
+      steps[i] = 0.5 * std::abs(dp);
     } else {
       const double value = best.value(spec.fit[i]);
       const double h = jacobian_step(value, bounds[i], spec.jacobian_step_relative);
@@ -344,7 +352,7 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   out["fitted"] = spec.fit;
   out["correlation"] = {{"names", spec.fit}, {"matrix", uncertainty.correlation}};
   out["uncertainty_method"] = "linearised: covariance (J^T J)^-1 of the scaled residuals, J by " +
-                              std::string(gauss_newton ? "forward differences (the Gauss-Newton search's last Jacobian)" : "central differences") +
+                              std::string(gauss_newton ? "central differences (one side the Gauss-Newton search's last forward point)" : "central differences") +
                               " with steps of " + number_text(100 * spec.jacobian_step_relative) + " % of each value, times max(1, chi2 / dof); 95 % intervals +- t(0.975, " + number_text(scale_dof) + ") se = +- " +
                               number_text(std::round(t_quantile * 1000) / 1000) + " se, clipped to the bounds; stderr_unlimited_seeds: the same with the simulated means exact (each residual's scale sd sqrt(1/n) instead of sd sqrt(1/n + 1/K)), the floor that the measured repetitions set";
   out["warnings"] = uncertainty.warnings;

@@ -172,6 +172,8 @@ add_test(NAME cli.fit_rejects_start_outside_bounds
   COMMAND ${expect} 1 "E_GPa = 45 lies outside its bounds \\[50, 80\\]" ${cli} fit --experiment ${handmade} --bounds E=50:80 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_unknown_algorithm
   COMMAND ${expect} 1 "--algorithm 'magic': unknown; expected one of bobyqa" ${cli} fit --experiment ${handmade} --algorithm magic --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_rejects_bad_jacobian_step
+  COMMAND ${expect} 1 "--jacobian-step 0.8: expected a fraction of each value in \\(0, 0.5\\]" ${cli} fit --experiment ${handmade} --jacobian-step 0.8 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_unknown_parameter
   COMMAND ${expect} 1 "unknown parameter 'youngs'" ${cli} fit --experiment ${handmade} --fit youngs --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_no_measurements

@@ -70,7 +70,7 @@ TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][sl
   CHECK(fit.json["parameters"]["sigma_w_MPa"]["stderr"].get<double>() < 0.35 * 220.0);
 }
 
-TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points and simulates nothing more for its uncertainty", "[fit][slow]") {
+TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points and adds one mirror point per parameter for its uncertainty", "[fit][slow]") {
   const fs::path dir = scratch("recovery_gauss_newton");
   const ugm::Experiment data = mini_crush_data(dir);
   ugm::FitSpec spec;
@@ -90,11 +90,13 @@ TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points an
     CHECK(p["ci95"][0].get<double>() <= value);
     CHECK(p["ci95"][1].get<double>() >= value);
   }
-  // Every point is paid once, the Jacobian of the uncertainty among them.
+  // Every point is paid once: the uncertainty's central differences take the search's last forward
+  // points as they are and add their mirrors, n points more.
   CHECK(fit.evaluations <= 15);
-  CHECK(fit.runs_simulated == fit.evaluations * 4);
-  CHECK(fit.json["dem_runs"].get<int>() == fit.evaluations * 4);
-  CHECK(fit.json["uncertainty_method"].get<std::string>().find("forward differences") != std::string::npos);
+  CHECK(fit.runs_simulated == (fit.evaluations + 2) * 4);
+  CHECK(fit.json["dem_runs"].get<int>() == (fit.evaluations + 2) * 4);
+  CHECK(fit.json["uncertainty_method"].get<std::string>().find("central differences (one side the Gauss-Newton search's last forward point)") !=
+        std::string::npos);
   CHECK(fit.best.value("E_GPa") != 45.0);  // it moved from the start
 }
 
