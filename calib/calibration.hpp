@@ -36,15 +36,15 @@ struct FitSpec {
   std::map<std::string, Bounds> bounds;    // missing: default_bounds
   int seeds = 8;                           // K seed pairs (packing k, strength k), k = 1..K
   // gauss-newton: least squares on the residual vector (calib/least_squares_search.hpp), its max_evals
-  // counting every point, Jacobian points included, and the uncertainty from its last Jacobian
-  // (forward differences); the others: NLopt on the sum of squares (calib/box_search.hpp), then
-  // central differences at the optimum for the uncertainty.
+  // counting every point, Jacobian points included, and the uncertainty from central differences at
+  // its answer whose one side is its last forward points (n points more); the others: NLopt on the
+  // sum of squares (calib/box_search.hpp), then central differences at the optimum (2n points).
   std::string algorithm = "bobyqa";        // gauss-newton, bobyqa, sbplx, cobyla, neldermead
   bool global = false;                     // a DIRECT-L stage (half the evaluations) before the local search
   std::string global_algorithm = "direct-l";
   int max_evals = 40;
   double xtol_rel = 1e-3;                  // in the normalised [0, 1] coordinates of the bounds
-  double jacobian_step_relative = 0.10;    // central differences, well above the seed noise
+  double jacobian_step_relative = 0.10;    // the difference steps (the command line: 0.20 after gauss-newton, apps/command_fit.cpp)
   ObjectiveSpec objective;
   RunOptions run;                          // cache, speed, time-step safety; seeds are set per run
   int parallel_seeds = 0;                  // 0: as many as cores (each run on cores / parallel threads)
@@ -61,8 +61,8 @@ struct FitSpec {
 
 // The points a search is given when none is asked for: for gauss-newton 5 (n + 1), the start and
 // its Jacobian and up to four iterations, which it stops as soon as a step moves every parameter by
-// less than one standard error (the main job: two, 96 runs of K = 8 for E, sigma_w and Cw); 40 for
-// the derivative-free searches.
+// less than one standard error (the main job: one, 8 points, and the uncertainty's 3 mirror points:
+// 88 runs of K = 8 for E, sigma_w and Cw); 40 for the derivative-free searches.
 int default_max_evals(const std::string& algorithm, std::size_t fitted);
 
 struct FitProgress {

@@ -44,7 +44,8 @@ done
 fit=$results/fit_planted_fragments_single_35kN.json
 if [ ! -f "$fit" ]; then
   say "fit of the base model on the planted single_35kN"
-  "$cli" fit --experiment "$data/single_35kN" --name planted_fragments_single_35kN --db "$db" --cache "$cache" --out "$results"
+  # BOBYQA, the default when the shipped fit was made (its runs, and the diagnosis's reuse of them)
+  "$cli" fit --experiment "$data/single_35kN" --name planted_fragments_single_35kN --algorithm bobyqa --db "$db" --cache "$cache" --out "$results"
 fi
 
 seeds=${SEEDS:-3}
