@@ -7,15 +7,15 @@
 # points) or by the search named; one row per dataset and the count of intervals that hold the truth.
 #
 # usage: scripts/coverage_study.sh OUT_DIR [ALGORITHM] [K] [MAX_EVALS]
-#        (default gauss-newton, K = 4 seeds, the algorithm's default points); writes
-#        OUT_DIR/coverage-<algorithm>.md. Cost: about 40-80 mini runs a dataset, 5-10 minutes in all
-#        on 2 cores.
+#        (default gauss-newton, K = 8 seeds as the main job, the algorithm's default points); writes
+#        OUT_DIR/coverage-<algorithm>.md. Cost on the 2-core VM: Gauss-Newton at K = 8, 64-136 mini
+#        runs a dataset, 7 minutes in all; BOBYQA at K = 8, 176-256 runs a dataset, about 20 minutes.
 # environment: UGMCALIB (the binary, default build/apps/ugmcalib).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
 [ $# -ge 1 ] || { echo "usage: $0 OUT_DIR [ALGORITHM] [K] [MAX_EVALS]" >&2; exit 2; }
-out=$1 algorithm=${2:-gauss-newton} k=${3:-4} max_evals=${4:-}
+out=$1 algorithm=${2:-gauss-newton} k=${3:-8} max_evals=${4:-}
 [[ $k =~ ^[0-9]+$ && $k -ge 2 ]] || { echo "$0: K: a whole number >= 2, not '$k'" >&2; exit 2; }
 [[ -z $max_evals || $max_evals =~ ^[0-9]+$ ]] || { echo "$0: MAX_EVALS: a whole number, not '$max_evals'" >&2; exit 2; }
 [[ $algorithm =~ ^[a-z-]+$ ]] || { echo "$0: ALGORITHM: e.g. gauss-newton or bobyqa, not '$algorithm'" >&2; exit 2; }
