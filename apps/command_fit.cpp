@@ -59,7 +59,7 @@ double parse_number(const std::string& text, const std::string& context) {
 
 // The command line's search, resolved once the procedure is known ("" and -1 until then):
 // Gauss-Newton for the joint fit (the main job in 88 runs, its intervals as honest as BOBYQA's in the
-// coverage study, results/coverage-study.md), BOBYQA for the paper's stages as before; its points by
+// coverage study, results/coverage-study.md), BOBYQA for the paper's stages and after --global; its points by
 // default_max_evals; the uncertainty's difference step 20 % of each value after Gauss-Newton, 10 %
 // after the others (command_line_jacobian_step).
 FitSpec command_line_fit_spec() {
@@ -183,7 +183,8 @@ void run(FitOptions o, RunFarm* farm) {
     spec.start.value(name);  // unknown names fail here
     spec.bounds[name] = {parse_number(range.substr(0, colon), "--bounds " + text), parse_number(range.substr(colon + 1), "--bounds " + text)};
   }
-  if (spec.algorithm.empty()) spec.algorithm = o.procedure == "paper" ? "bobyqa" : "gauss-newton";
+  // --global asks for a derivative-free local search after it, which Gauss-Newton is not.
+  if (spec.algorithm.empty()) spec.algorithm = o.procedure == "paper" || spec.global ? "bobyqa" : "gauss-newton";
   if (spec.jacobian_step_relative < 0.0) spec.jacobian_step_relative = command_line_jacobian_step(spec.algorithm);
   if (spec.max_evals < 0) spec.max_evals = default_max_evals(spec.algorithm, o.procedure == "paper" ? 3 : spec.fit.size());
   spec.validate();
@@ -319,7 +320,7 @@ void add_fit_command(CLI::App& app, RunFarm* farm) {
   cmd->add_option("--algorithm", o->spec.algorithm,
                   "search: NLopt's bobyqa, sbplx, cobyla, neldermead on the sum of squares, or gauss-newton (least squares on the "
                   "residuals, GSL's trust-region dogleg, central differences at its answer; the default, except bobyqa with "
-                  "--procedure paper)");
+                  "--procedure paper or --global)");
   cmd->add_option("--jacobian-step", o->spec.jacobian_step_relative,
                   "the uncertainty's (and Gauss-Newton's) difference step, a fraction of each value (of 5 % of its bounds near zero); "
                   "default 0.2 with gauss-newton, 0.1 with the others");

@@ -174,6 +174,12 @@ add_test(NAME cli.fit_rejects_unknown_algorithm
   COMMAND ${expect} 1 "--algorithm 'magic': unknown; expected one of bobyqa" ${cli} fit --experiment ${handmade} --algorithm magic --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_bad_jacobian_step
   COMMAND ${expect} 1 "--jacobian-step 0.8: expected a fraction of each value in \\(0, 0.5\\]" ${cli} fit --experiment ${handmade} --jacobian-step 0.8 --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+# The default search is Gauss-Newton, but --global asks for a derivative-free one after it: BOBYQA
+# (the unwritable --out stops the fit right after it says what it will do).
+add_test(NAME cli.fit_global_searches_with_bobyqa
+  COMMAND ${expect} 1 "with bobyqa after direct-l.*output folder '/proc/ugm-no-out' cannot be created" ${cli} fit --experiment ${handmade} --global --out /proc/ugm-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
+add_test(NAME cli.fit_searches_with_gauss_newton_by_default
+  COMMAND ${expect} 1 "with gauss-newton, K = 8 seeds per point, at most 20 evaluations" ${cli} fit --experiment ${handmade} --out /proc/ugm-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_unknown_parameter
   COMMAND ${expect} 1 "unknown parameter 'youngs'" ${cli} fit --experiment ${handmade} --fit youngs --db ${CMAKE_CURRENT_BINARY_DIR}/fit_bad.sqlite)
 add_test(NAME cli.fit_rejects_no_measurements
