@@ -232,6 +232,7 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   std::vector<double> steps(n);
   stage = "jacobian";
   for (std::size_t i = 0; i < n; ++i) {
+    ModelParameters plus = best, minus = best;
     if (gauss_newton) {
       // The search's forward point and its mirror: a one-sided slope of a curve whose Bg moves by
       // whole fractures was the larger part of Gauss-Newton's wider intervals (results/coverage-study.md).
@@ -239,24 +240,19 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
       const std::vector<double> ahead = forward_difference_point(best_x, i, h);
       std::vector<double> behind = best_x;
       behind[i] = ahead[i] > best_x[i] ? std::max(0.0, best_x[i] - h) : std::min(1.0, best_x[i] + h);
-      const ModelParameters plus = to_parameters(ahead), minus = to_parameters(behind);
-      const Residuals& rp = evaluate(plus, "jacobian").residuals;
-      const Residuals& rm = evaluate(minus, "jacobian").residuals;
-      const double dp = plus.value(spec.fit[i]) - minus.value(spec.fit[i]);
-      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / dp;
-      steps[i] = 0.5 * std::abs(dp);
+      plus = to_parameters(ahead);
+      minus = to_parameters(behind);
     } else {
       const double value = best.value(spec.fit[i]);
       const double h = jacobian_step(value, bounds[i], spec.jacobian_step_relative);
-      ModelParameters plus = best, minus = best;
-      double hi = std::min(bounds[i].upper, value + h), lo = std::max(bounds[i].lower, value - h);
-      plus.set(spec.fit[i], hi);
-      minus.set(spec.fit[i], lo);
-      const Residuals& rp = evaluate(plus, "jacobian").residuals;
-      const Residuals& rm = evaluate(minus, "jacobian").residuals;
-      for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / (hi - lo);
-      steps[i] = 0.5 * (hi - lo);
+      plus.set(spec.fit[i], std::min(bounds[i].upper, value + h));
+      minus.set(spec.fit[i], std::max(bounds[i].lower, value - h));
     }
+    const Residuals& rp = evaluate(plus, "jacobian").residuals;
+    const Residuals& rm = evaluate(minus, "jacobian").residuals;
+    const double dp = plus.value(spec.fit[i]) - minus.value(spec.fit[i]);
+    for (Eigen::Index k = 0; k < m_res; ++k) J(k, static_cast<Eigen::Index>(i)) = (rp.values[k] - rm.values[k]) / dp;
+    steps[i] = 0.5 * std::abs(dp);
     if (progress) {
       FitProgress f;
       f.evaluation = result.evaluations;
