@@ -4,20 +4,24 @@
 # strength seeds 201-203, noise seed 1) but with the fragment rule `split` planted: 40 % of a
 # fractured particle's volume lands one sieve further down than the base model puts it
 # (next_sieve_share 0.4; the base model's is 1). Then the base model is fitted to the planted
-# single_35kN as the main job fits single_35kN, and `diagnose` runs over the four with K = SEEDS
-# (default 3: at K = 2 the held-out gain's jackknife, t 12.7 on one degree of freedom, could not
-# confirm the fragment rule, results/README).
+# single_35kN as the main job fits single_35kN, and `diagnose` runs with K = SEEDS (default 3)
+# over the experiments EXPERIMENTS names (default: single_35kN, the calibration set, and
+# single_20kN and dense_35kN held out).
+# Why not all four at K = 3: dense_50kN's runs are the slowest (about 90 s each) and its held-out
+# chi2 the noisiest (at K = 2 its gain's jackknife was [-109, 181], where dense_35kN's was
+# [4.9, 36.9]); with it the diagnosis is about 3 hours on the 2-core VM, without it about 80 min.
+# EXPERIMENTS="single_35kN single_20kN dense_35kN dense_50kN" runs the whole set.
 # Nothing tells diagnose what was planted; each dataset's provenance records it. A run or a
 # packing already recorded (the database and cache given) is reused, and a dataset or fit already
 # made is kept, so the script may be stopped and started again.
 #
 # Cost on the 2-core VM: the three dense packings (shared by both dense experiments) and six
 # dense runs, about 45 min (dense_50kN may be made beside dense_35kN: 28 min); the fit about 3 min;
-# the diagnosis's screening at K = 2, 112 runs (56 dense), about 2 hours through its run queue on
-# a quiet machine, and 56 runs (28 dense) more for each seed beyond; each extended fit and its
-# held-out predictions 15-30 min more (a refit of beta at K = 2 simulated 82 runs).
+# the diagnosis's screening 14 parameter points a seed pair and experiment (a dense_35kN run
+# about 70 s, a single-size run a few seconds); each extended fit about 76 single-size runs and
+# its held-out predictions K runs per held-out experiment.
 #
-# usage: [DB=FILE] [SEEDS=K] scripts/planted_example.sh UGMCALIB WORK_DIR [CACHE_DIR]
+# usage: [DB=FILE] [SEEDS=K] [EXPERIMENTS="ID ..."] scripts/planted_example.sh UGMCALIB WORK_DIR [CACHE_DIR]
 #   writes WORK_DIR/experiments/planted_fragments/<id>/, WORK_DIR/results/ (the fit and the
 #   diagnosis report) and the database DB (default WORK_DIR/runs.sqlite). WORK_DIR "." (the
 #   repository) makes the shipped files in place, their paths relative.
@@ -50,8 +54,14 @@ fi
 
 seeds=${SEEDS:-3}
 [[ $seeds =~ ^[0-9]+$ ]] && ((seeds >= 2)) || { echo "planted_example: SEEDS=$seeds: a whole number >= 2 expected" >&2; exit 2; }
-say "diagnose over the four planted experiments, K = $seeds"
-"$cli" diagnose --params "$fit" \
-  --experiment "$data/single_35kN" --experiment "$data/single_20kN" --experiment "$data/dense_35kN" --experiment "$data/dense_50kN" \
+read -r -a ids <<< "${EXPERIMENTS:-single_35kN single_20kN dense_35kN}"
+experiment_args=()
+for id in "${ids[@]}"; do
+  [[ $id =~ ^(single_35kN|single_20kN|dense_35kN|dense_50kN)$ ]] || { echo "planted_example: EXPERIMENTS: '$id' is not one of single_35kN single_20kN dense_35kN dense_50kN" >&2; exit 2; }
+  experiment_args+=(--experiment "$data/$id")
+done
+[ "${ids[0]}" = single_35kN ] || { echo "planted_example: EXPERIMENTS must start with single_35kN, the fit's calibration set" >&2; exit 2; }
+say "diagnose over ${ids[*]} (planted), K = $seeds"
+"$cli" diagnose --params "$fit" "${experiment_args[@]}" \
   --seeds "$seeds" --db "$db" --cache "$cache" --out "$results" --name planted_fragments
 say "done: $results/diagnosis_planted_fragments.md"
