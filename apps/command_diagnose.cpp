@@ -155,11 +155,17 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     for (const std::string& l : left_out) md << "- " << l << "\n";
   }
   md << "\n## Refitted candidates and their confirmation\n\n";
-  if (d.confirmations.empty() && d.not_seen_by_calibration.empty()) md << "None refitted: no candidate's score raises an alarm.\n";
+  if (d.confirmations.empty() && d.not_seen_by_calibration.empty() && d.not_judged.empty()) md << "None refitted: no candidate's score raises an alarm.\n";
   if (!d.not_seen_by_calibration.empty())
     md << "Alarmed but not refitted, since the calibration set cannot estimate them (it does not move with them beyond what the "
           "base parameters absorb; their value would come from the held-out data it is judged on): "
        << nlohmann::json(d.not_seen_by_calibration).dump() << ".\n\n";
+  if (!d.not_judged.empty()) {
+    md << "Refitted but not judged, a run of the extended fit or of its predictions having failed (recorded so in the run database); "
+          "none of these can be a cause:\n\n";
+    for (const std::string& n : d.not_judged) md << "- " << n << "\n";
+    md << "\n";
+  }
   if (!d.still_alarmed.empty())
     md << "Still raising an alarm once the cause is taken (at the extended fit, the cause's direction projected out; not refitted): "
        << nlohmann::json(d.still_alarmed).dump() << ".\n\n";

@@ -214,6 +214,7 @@ nlohmann::ordered_json Diagnosis::to_json() const {
           {"refitted", named},
           {"still_alarmed_after_the_cause", still_alarmed},
           {"named_but_not_seen_by_the_calibration_set", not_seen_by_calibration},
+          {"named_but_not_judged", not_judged},
           {"confirmations", conf},
           {"runs_simulated", runs_simulated},
           {"runs_reused", runs_reused}};
@@ -396,60 +397,74 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       out.runs_simulated += f.runs_simulated, out.runs_reused += f.runs_reused;
       for (const auto& id : f.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
     };
-    conf.fit = run_fit(database, calibration, fs);
-    account(conf.fit);
-    const bool candidate_searched = std::find(fs.fit.begin(), fs.fit.end(), c.parameter) != fs.fit.end();
-    if (candidate_searched) {
-      const auto& row = conf.fit.json["parameters"][c.parameter];
-      conf.value = row["value"].get<double>();
-      if (row["ci95"].is_array()) {
-        conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
-      } else {
-        conf.low = d->search_lower, conf.high = d->search_upper;
-        conf.interval_method = "not identifiable from the calibration set: its whole search range (the extended fit could not tell it from the base parameters)";
-      }
-    }
     double half_width_squared = 0.0;  // the experiments' jackknife intervals added in quadrature (one t, the same K)
-    for (std::size_t e = n_calibration; e < experiments.size(); ++e) {
-      say("predicting " + experiments[e].id + " with the extended fit");
-      SeedRuns after = simulate_seed_pairs(database, experiments[e], conf.fit.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
-      landed(after);
-      conf.held_out.push_back(compare_held_out(as_read_by(experiments[e], fit.parameters), as_read_by(experiments[e], conf.fit.best),
-                                               objective_spec, base.runs[e].runs, after.runs, out.calibration));
-      const HeldOutComparison& h = conf.held_out.back();
-      conf.chi2_gain += h.chi2_gain;
-      half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
-    }
-    // Leave one out within the calibration set (a fit on several experiments): each of its
-    // experiments is predicted by the base and the extended model both refitted on the others, each
-    // from one Gauss-Newton step on the others' rows, so that neither side has seen it.
-    if (n_calibration >= 2) {
-      for (std::size_t left = 0; left < n_calibration; ++left) {
-        std::vector<Experiment> others;
-        std::vector<std::string> other_ids;
-        for (std::size_t e = 0; e < n_calibration; ++e)
-          if (e != left) others.push_back(experiments[e]), other_ids.push_back(experiments[e].id);
-        const std::vector<Eigen::Index> rows = rows_of(out.screening.residual_names, other_ids, experiments.size());
-        FitSpec base_spec = fs, extended_spec = fs;
-        base_spec.fit = fit.fitted;
-        base_spec.start = step_start(rows, false);
-        extended_spec.start = step_start(rows, true);
-        say("leaving " + experiments[left].id + " out: the base and the extended model refitted on " + nlohmann::json(other_ids).dump());
-        const FitResult base_without = run_fit(database, others, base_spec);
-        account(base_without);
-        const FitResult extended_without = run_fit(database, others, extended_spec);
-        account(extended_without);
-        say("predicting " + experiments[left].id + " with both");
-        SeedRuns before = simulate_seed_pairs(database, experiments[left], base_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
-        landed(before);
-        SeedRuns after = simulate_seed_pairs(database, experiments[left], extended_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+    // A run that fails (not quasi-static: a fracture cascade the head speed control could not hold)
+    // stops this candidate's judgement, not the diagnosis: hours of screening stand, the report says
+    // what was not judged and why, and the verdict cannot take it as a cause. (Until 2026-12-23 such
+    // a run in an extended fit ended the whole diagnosis with nothing written.) The runs of an
+    // extended fit that stopped are recorded, but not linked to the diagnosis study.
+    try {
+      conf.fit = run_fit(database, calibration, fs);
+      account(conf.fit);
+      const bool candidate_searched = std::find(fs.fit.begin(), fs.fit.end(), c.parameter) != fs.fit.end();
+      if (candidate_searched) {
+        const auto& row = conf.fit.json["parameters"][c.parameter];
+        conf.value = row["value"].get<double>();
+        if (row["ci95"].is_array()) {
+          conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
+        } else {
+          conf.low = d->search_lower, conf.high = d->search_upper;
+          conf.interval_method = "not identifiable from the calibration set: its whole search range (the extended fit could not tell it from the base parameters)";
+        }
+      }
+      for (std::size_t e = n_calibration; e < experiments.size(); ++e) {
+        say("predicting " + experiments[e].id + " with the extended fit");
+        SeedRuns after = simulate_seed_pairs(database, experiments[e], conf.fit.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
         landed(after);
-        conf.held_out.push_back(compare_held_out(as_read_by(experiments[left], base_without.best), as_read_by(experiments[left], extended_without.best),
-                                                 objective_spec, before.runs, after.runs, other_ids));
+        conf.held_out.push_back(compare_held_out(as_read_by(experiments[e], fit.parameters), as_read_by(experiments[e], conf.fit.best),
+                                                 objective_spec, base.runs[e].runs, after.runs, out.calibration));
         const HeldOutComparison& h = conf.held_out.back();
         conf.chi2_gain += h.chi2_gain;
         half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
       }
+      // Leave one out within the calibration set (a fit on several experiments): each of its
+      // experiments is predicted by the base and the extended model both refitted on the others, each
+      // from one Gauss-Newton step on the others' rows, so that neither side has seen it.
+      if (n_calibration >= 2) {
+        for (std::size_t left = 0; left < n_calibration; ++left) {
+          std::vector<Experiment> others;
+          std::vector<std::string> other_ids;
+          for (std::size_t e = 0; e < n_calibration; ++e)
+            if (e != left) others.push_back(experiments[e]), other_ids.push_back(experiments[e].id);
+          const std::vector<Eigen::Index> rows = rows_of(out.screening.residual_names, other_ids, experiments.size());
+          FitSpec base_spec = fs, extended_spec = fs;
+          base_spec.fit = fit.fitted;
+          base_spec.start = step_start(rows, false);
+          extended_spec.start = step_start(rows, true);
+          say("leaving " + experiments[left].id + " out: the base and the extended model refitted on " + nlohmann::json(other_ids).dump());
+          const FitResult base_without = run_fit(database, others, base_spec);
+          account(base_without);
+          const FitResult extended_without = run_fit(database, others, extended_spec);
+          account(extended_without);
+          say("predicting " + experiments[left].id + " with both");
+          SeedRuns before = simulate_seed_pairs(database, experiments[left], base_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+          landed(before);
+          SeedRuns after = simulate_seed_pairs(database, experiments[left], extended_without.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+          landed(after);
+          conf.held_out.push_back(compare_held_out(as_read_by(experiments[left], base_without.best), as_read_by(experiments[left], extended_without.best),
+                                                   objective_spec, before.runs, after.runs, other_ids));
+          const HeldOutComparison& h = conf.held_out.back();
+          conf.chi2_gain += h.chi2_gain;
+          half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+        }
+      }
+    } catch (const std::runtime_error& failed) {
+      say("  " + c.label() + ": not judged: " + failed.what());
+      CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
+      s.failure = failed.what();
+      summaries.push_back(s);
+      out.not_judged.push_back(c.label() + ": " + failed.what());
+      continue;
     }
     conf.gain_low = conf.chi2_gain - std::sqrt(half_width_squared), conf.gain_high = conf.chi2_gain + std::sqrt(half_width_squared);
     CauseSummary s{c.label(), c.parameter, conf.value, conf.low, conf.high};

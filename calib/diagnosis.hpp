@@ -71,6 +71,7 @@ struct Diagnosis {
   AlarmFamily alarms;                            // signatures and candidates together
   std::vector<std::string> named;                // candidates refitted in turn (labels)
   std::vector<std::string> not_seen_by_calibration;  // alarmed, but the calibration set cannot estimate them: not refitted
+  std::vector<std::string> not_judged;           // "label: why": its extended fit or a prediction stopped on a failed run
   std::vector<std::string> still_alarmed;        // after the cause: candidates still alarmed (not refitted)
   std::vector<CandidateConfirmation> confirmations;
   DiagnosisVerdict verdict;

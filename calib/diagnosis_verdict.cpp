@@ -87,6 +87,8 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
                     g3(c.curve_rms_after).c_str());
       causes += (causes.empty() ? "" : "; ") + std::string(text);
       v.causes.push_back(c.label);
+    } else if (!c.failure.empty()) {
+      unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " could not be judged (" + c.failure + "): not confirmed";
     } else if (!c.seen_by_calibration) {
       unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " cannot be estimated from the calibration set (it does not move with " +
                      c.parameter + " beyond what the base parameters absorb): not confirmed";

@@ -61,6 +61,7 @@ struct CauseSummary {
   bool held_out = false;  // there was an experiment to judge it on
   bool confirmed = false;
   bool seen_by_calibration = true;  // the calibration set can estimate its parameter (else it is not refitted)
+  std::string failure{};  // its extended fit or a prediction stopped on a failed run (why): not judged
 };
 
 struct DiagnosisVerdict {

@@ -12,8 +12,9 @@ RecordedRun record_simulated(RunDatabase& db, std::int64_t id, RunResult result,
   // A result that is not quasi-static is not a measurement of the model: recorded as failed, so no
   // later call reuses it.
   if (result.compression.max_inertial_number > max_quasi_static_inertial_number) {
+    // Four digits: a value just above the limit must not read as the limit itself ("0.001, above 0.001").
     const std::string diagnosis = "not quasi-static: the largest inertial number after the preload is " +
-                                  number_text(result.compression.max_inertial_number, 3) + ", above " +
+                                  number_text(result.compression.max_inertial_number, 4) + ", above " +
                                   number_text(max_quasi_static_inertial_number) +
                                   (options.speed_mm_per_s ? " (head speed " + number_text(*options.speed_mm_per_s) +
                                                                 " mm/s; a lower --speed-mm-per-s, or none, lets the head speed follow the inertial number)"

@@ -12,13 +12,18 @@
 #        Cost: about 300-450 mini runs per dataset, 4-8 minutes each on 2 cores.
 # environment: UGMCALIB (the binary, default build/apps/ugmcalib); FIT_ON (the calibration experiment,
 #        mini_graded by default; mini_crush swaps the roles, as tests/test_diagnosis.cpp); PLANTED (the
-#        planted rows to run, by name without "planted_", default all; "none" for the nulls alone).
+#        planted rows to run, by name without "planted_", default all; "none" for the nulls alone);
+#        FIXTURES (the folder holding mini_graded and mini_crush, default tests/experiments: another
+#        design, a heavier load say, in copies of them); REPETITIONS (the synthetic repetitions, 4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
 [ $# -ge 1 ] || { echo "usage: $0 OUT_DIR [NULLS] [K]" >&2; exit 2; }
 out=$1 nulls=${2:-5} k=${3:-4}
 fit_on=${FIT_ON:-mini_graded} planted=${PLANTED:-all}
+fixtures=${FIXTURES:-tests/experiments} repetitions=${REPETITIONS:-4}
+[[ $repetitions =~ ^[0-9]+$ && $repetitions -ge 2 ]] || { echo "$0: REPETITIONS: a whole number >= 2, not '$repetitions'" >&2; exit 2; }
+for e in mini_graded mini_crush; do [ -f "$fixtures/$e/experiment.json" ] || { echo "$0: FIXTURES: no $fixtures/$e/experiment.json" >&2; exit 2; }; done
 case $fit_on in mini_graded) held_out=mini_crush ;; mini_crush) held_out=mini_graded ;; *) echo "$0: FIT_ON: mini_graded or mini_crush, not '$fit_on'" >&2; exit 2 ;; esac
 [[ $nulls =~ ^[0-9]+$ && $k =~ ^[0-9]+$ && $k -ge 2 ]] || { echo "$0: NULLS and K: whole numbers, K >= 2" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
@@ -35,8 +40,8 @@ one() {  # name, seed offset, then the synth model options of what is planted
   mkdir -p "$w"
   local p1=$((100 + offset + 1)) s1=$((200 + offset + 1))
   for e in mini_graded mini_crush; do
-    "$ugm" synth --experiment tests/experiments/$e --out "$w/$e" --repetitions 4 \
-      --packing-seeds $p1 $((p1 + 1)) $((p1 + 2)) $((p1 + 3)) --strength-seeds $s1 $((s1 + 1)) $((s1 + 2)) $((s1 + 3)) \
+    "$ugm" synth --experiment "$fixtures/$e" --out "$w/$e" --repetitions "$repetitions" \
+      --packing-seeds $(seq $p1 $((p1 + repetitions - 1))) --strength-seeds $(seq $s1 $((s1 + repetitions - 1))) \
       --noise-seed $((offset + 1)) --sigma-w-MPa 200 --cache "$cache" --quiet "$@" > /dev/null
   done
   "$ugm" fit --experiment "$w/$fit_on" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --algorithm bobyqa --seeds $k --max-evals 12 \
@@ -72,7 +77,7 @@ planted mu_wall 0 --mu-wall 0.3
   echo "# Diagnosis study: false alarms and power on the mini experiments"
   echo
   echo "Made by \`scripts/diagnosis_study.sh $out $nulls $k\` with $("$ugm" --version) on $(date -u +%Y-%m-%d). Each row: both mini"
-  echo "experiments synthesised (4 repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on $fit_on (BOBYQA, as the tests)"
+  echo "experiments of $fixtures synthesised ($repetitions repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on $fit_on (BOBYQA, as the tests)"
   echo "(K = $k, 12 evaluations), \`diagnose\` over $fit_on and the held-out $held_out (K = $k, refits of 10 evaluations)."
   echo
   echo "| dataset | planted | verdict | text | runs simulated by diagnose | wall |"

@@ -118,6 +118,23 @@ TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data be
   CHECK(unseen.causes.empty());
 }
 
+TEST_CASE("diagnosis verdict: a candidate whose extended fit stopped on a failed run is never a cause, and the verdict says why", "[diagnosis][verdict]") {
+  ugm::AlarmFamily lean;
+  lean.members.push_back({"a: the curve", 0.4, 0.8});
+  lean.members.push_back({"candidate weakening repeated: max_fractures", 1e-4, 4e-3});
+  lean.first_candidate = 1;
+  const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.4)};
+  // Held-out numbers that would confirm it, had its judgement finished: the failure rules.
+  ugm::CauseSummary c{"weakening repeated: max_fractures", "max_fractures", 3.0, 2.0, 4.0, 40.0, 12.0, 20.0, 36.0, 9.0, 3.0, true, true};
+  c.failure = "run 297 recorded as failed: not quasi-static";
+  c.confirmed = false;
+  c.held_out = false;
+  const ugm::DiagnosisVerdict v = ugm::diagnosis_verdict(lean, signatures, {c});
+  CHECK(v.kind == "unexplained");  // an alarm nothing judged: not "no misfit" either
+  CHECK(v.causes.empty());
+  CHECK(v.text.find("weakening repeated: max_fractures could not be judged (run 297 recorded as failed: not quasi-static): not confirmed") != std::string::npos);
+}
+
 TEST_CASE("a fit file's objective and record are read back as the fit wrote them, and a bad field is named", "[diagnosis][fit file]") {
   ugm::ObjectiveSpec spec;
   spec.level_fractions = {0.2, 0.5, 0.8};
