@@ -36,11 +36,11 @@ fs::path shared_cache() {
   return dir;
 }
 
-ugm::FitRecord base_fit(const fs::path& dir, const std::vector<ugm::Experiment>& data, const ugm::RunOptions& run) {
+ugm::FitRecord base_fit(const fs::path& dir, const std::vector<ugm::Experiment>& data, const ugm::RunOptions& run, int seeds = 4) {
   ugm::FitSpec spec;
   spec.fit = {"E_GPa", "sigma_w_MPa"};
   spec.start.set("sigma_w_MPa", 200.0);
-  spec.seeds = 4;
+  spec.seeds = seeds;
   spec.max_evals = 12;
   spec.run = run;
   const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", data, spec);
@@ -60,9 +60,9 @@ fs::path without_provenance(const fs::path& dataset, const fs::path& out) {
   return out;
 }
 
-// A planted-effect test's data and base fit: both mini experiments made by `truth` (4 repetitions,
-// sigma_w 200 MPa, the planted candidate set by the caller), the base model fitted on the equal
-// spheres, and a diagnosis spec over them with short refits.
+// A planted-effect test's data and base fit: both mini experiments made by `truth` (its repetitions,
+// 4 or 8, sigma_w 200 MPa, the planted candidate set by the caller), the base model fitted on the
+// equal spheres with K = the repetitions, and a diagnosis spec over them with short refits.
 struct PlantedCase {
   ugm::Experiment graded, spheres;
   ugm::FitRecord fit;
@@ -75,7 +75,7 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth) {
   PlantedCase c{ugm::load_experiment((dir / "mini_graded").string()), ugm::load_experiment((dir / "mini_crush").string()), {}, {}};
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
-  c.fit = base_fit(dir, {c.spheres}, run);  // the base model: the record read as it is
+  c.fit = base_fit(dir, {c.spheres}, run, static_cast<int>(truth.packing_seeds.size()));  // the base model: the record read as it is
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
   return c;
@@ -166,42 +166,50 @@ TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model ma
   CHECK(d.alarms.members.size() == d.screening.scores.size() + 2);  // the curve and Bg (equal spheres: the sieves are Bg), then the candidates
 }
 
-TEST_CASE("an extended fit searches an instrument's parameter with the base ones, reading the record anew at each point", "[diagnosis][simulation][instrument]") {
-  // What the search does, checked: `fit` refuses an instrument parameter, a diagnosis's extended fit
-  // searches it, and each point reads the record as its own instrument does (at the optimum the
-  // measured means sit dC P to the left of the record's). Before 2026-12-22 one Gauss-Newton step
-  // stood: for a planted 0.08 mm/kN it gave +0.041 +- 0.016, an interval that left out the truth.
-  // Measured when written (4 repetitions, K = 4, 16 evaluations): on the equal spheres alone
-  // dC = 0.017 [-0.050, 0.083], E 30.6 [11.8, 49.3]; on both mini experiments jointly 0.033
-  // [-0.008, 0.073], E 25.8 [15.8, 35.8]. Specimens this small cannot tell a compliance error from a
-  // softer E (results/diagnosis-power-study.md), so the planted value is not asked for here.
-  const fs::path dir = ugm::test::scratch("diagnosis_compliance_search");
-  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+TEST_CASE("diagnose names a planted compliance error on 8 repetitions and nothing else, holds its value, and its extended fit reads the record anew at each point", "[diagnosis][simulation][instrument]") {
+  // The piston's displacement recorded through 0.08 mm/kN more machine compliance than the
+  // experiment states (1.3 mm at the mini's 16 kN). On 4 repetitions and K = 4 it is not alarmed
+  // (LM 6.36, Holm 0.08; results/diagnosis-power-study.md): the base fit takes it into a softer E
+  // and specimens this small scatter too much to tell the two apart. On 8 and K = 8, the design of
+  // this test, the study's row (REPETITIONS=8 FIT_ON=mini_crush scripts/diagnosis_study.sh OUT 0 8,
+  // 2026-12-23) named it alone, LM 16.6 (Holm 0.00055; the next, the seating offset, 6.06, Holm
+  // 0.15), refitted it to 0.061 [0.004, 0.100] with E and sigma_w (the base fit: E 22.1 GPa for 45)
+  // and the held-out graded mix's chi2 fell from 27.0 to 13.4 (gain 95 % [2.0, 25.3]).
+  // The extended fit searches the instrument's parameter with the base ones, each point reading
+  // the record its own way: at its optimum the measured means sit dC P to the left of the
+  // record's. `fit` itself refuses to fit an instrument parameter. (Before 2026-12-22 one
+  // Gauss-Newton step stood: for this error it gave +0.041 +- 0.016, an interval without the truth.)
+  const fs::path dir = ugm::test::scratch("diagnosis_compliance");
+  ugm::SynthSpec truth = ugm::default_synth_spec(8);
   truth.parameters.instrument = "miscalibrated";
   truth.parameters.set("compliance_error_mm_per_kN", 0.08);
-  const PlantedCase c = planted_case(dir, truth);
-  CHECK(c.fit.parameters.value("E_GPa") < 40.0);  // the base fit took the error into E (45 GPa made the data)
+  const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
+  CHECK(fit.parameters.value("E_GPa") < 40.0);  // the base fit took the error into E (45 GPa made the data)
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  INFO(d.verdict.text);
+  REQUIRE(d.verdict.kind == "cause");
+  REQUIRE(d.verdict.causes == std::vector<std::string>{"instrument miscalibrated: compliance_error_mm_per_kN"});
+  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
+                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "compliance_error_mm_per_kN"; });
+  REQUIRE(cause != d.confirmations.end());
+  CHECK(cause->low <= 0.08);
+  CHECK(cause->high >= 0.08);
+  CHECK(cause->predicts_better());
+  CHECK(cause->fit.best.instrument == "miscalibrated");
+  CHECK(cause->fit.json["parameters"]["compliance_error_mm_per_kN"]["fitted"] == true);
 
-  ugm::FitSpec extended;
-  extended.fit = {"E_GPa", "sigma_w_MPa", "compliance_error_mm_per_kN"};
-  extended.start = c.fit.parameters;
-  extended.start.instrument = "miscalibrated";
-  extended.seeds = 4;
-  extended.max_evals = 16;
-  extended.run = c.spec.run;
-  CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", c.spheres, extended), Catch::Contains("ugmcalib diagnose is to fit it"));
-  extended.search_instrument = true;
-  const ugm::FitResult fit = ugm::run_fit(dir / "runs.sqlite", c.spheres, extended);
-  INFO(fit.json["parameters"].dump(1));
-  const auto& dc = fit.json["parameters"]["compliance_error_mm_per_kN"];
-  CHECK(dc["fitted"] == true);
-  REQUIRE(dc["ci95"].is_array());
-  CHECK(fit.best.value("compliance_error_mm_per_kN") > 0.0);  // moved from its start, 0, towards the planted error
-  const ugm::MeasuredTargets& read = fit.experiments.front().targets;
-  const ugm::MeasuredTargets as_recorded = ugm::measured_targets(c.spheres, extended.objective, 4);
+  const ugm::MeasuredTargets& read = cause->fit.experiments.front().targets;
+  const ugm::MeasuredTargets as_recorded = ugm::measured_targets(spheres, ugm::diagnosis_objective(fit, {spheres, graded}), 8);
   const std::size_t top = read.levels_N.size() - 1;
   CHECK(as_recorded.compression_mean_m[top] - read.compression_mean_m[top] ==
-        Approx(1e-6 * fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
+        Approx(1e-6 * cause->fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
+
+  ugm::FitSpec refused;
+  refused.fit = {"E_GPa", "sigma_w_MPa", "compliance_error_mm_per_kN"};
+  refused.start = fit.parameters;
+  refused.start.instrument = "miscalibrated";
+  refused.run = spec.run;
+  CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", spheres, refused), Catch::Contains("ugmcalib diagnose is to fit it"));
 }
 
 TEST_CASE("with several calibration experiments and none held out, diagnose leaves each out in turn, both models refitted on the other", "[diagnosis][simulation]") {
