@@ -22,6 +22,7 @@
 
 #include "calib/diagnosis.hpp"
 #include "calib/synthetic_lab.hpp"
+#include "tests/failing_farm.hpp"
 #include "tests/test_paths.hpp"
 
 namespace fs = std::filesystem;
@@ -92,6 +93,21 @@ TEST_CASE("diagnose names a planted seating offset and nothing else, holds its v
   const ugm::DiagnosisPlan plan = ugm::plan_diagnosis(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   CHECK(plan.recorded >= 4);  // the fit's own K runs at its optimum
   CHECK(plan.runs == plan.points * 4 * 2);
+
+  // First with every run of the extended model failing (its instrument is miscalibrated; no
+  // screening run's is): the screening lands, the offset is named, and its judgement stops on the
+  // failed run, which the diagnosis reports instead of ending there. Nothing is a cause.
+  ugm::test::FailingFarm extended_fails([](const ugm::FarmTask& t) { return t.parameters->instrument == "miscalibrated"; });
+  const ugm::Diagnosis stopped = ugm::diagnose({dir / "runs.sqlite", &extended_fails}, fit, {graded, spheres}, spec);
+  INFO(stopped.verdict.text);
+  REQUIRE(stopped.not_judged.size() == 1);
+  CHECK(stopped.not_judged[0].rfind("instrument miscalibrated: seating_offset_mm: made to fail by the test", 0) == 0);
+  CHECK(stopped.verdict.causes.empty());
+  CHECK(stopped.verdict.kind != "cause");
+  CHECK(stopped.verdict.text.find("seating_offset_mm could not be judged (made to fail by the test)") != std::string::npos);
+  CHECK(stopped.confirmations.empty());
+
+  // Then as it is: the screening's runs reused, the failed ones simulated anew.
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   INFO(d.verdict.text);
   CHECK(d.calibration == std::vector<std::string>{"mini_crush"});  // the fit's experiment first, whatever the order given

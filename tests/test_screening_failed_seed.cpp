@@ -12,40 +12,12 @@
 #include "calib/candidate_screening.hpp"
 #include "calib/run_database.hpp"
 #include "calib/synthetic_lab.hpp"
+#include "tests/failing_farm.hpp"
 #include "tests/test_paths.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// Simulates its tasks in this process, except those `fails` picks: recorded as failed (a `running`
-// row, then `failed`), their error thrown after the others landed, as RunFarm promises.
-class FailingFarm : public ugm::RunFarm {
- public:
-  explicit FailingFarm(std::function<bool(const ugm::FarmTask&)> fails) : fails_(std::move(fails)) {}
-
-  std::vector<ugm::RecordedRun> simulate(ugm::RunDatabase& db, const std::vector<ugm::FarmTask>& tasks,
-                                         const std::function<void(std::size_t, const ugm::RecordedRun&)>& landed) override {
-    std::vector<ugm::RecordedRun> out(tasks.size());
-    std::string error;
-    for (std::size_t j = 0; j < tasks.size(); ++j) {
-      const ugm::FarmTask& t = tasks[j];
-      if (fails_(t)) {
-        const std::string key = ugm::simulation_key(*t.experiment, *t.parameters, t.options);
-        db.fail_run(db.begin_run(*t.experiment, *t.parameters, t.options, key, 1), "made to fail by the test");
-        error = "made to fail by the test";
-        continue;
-      }
-      out[j] = ugm::simulate_recorded(db, *t.experiment, *t.parameters, t.options);
-      if (landed) landed(j, out[j]);
-    }
-    if (!error.empty()) throw std::runtime_error(error);
-    return out;
-  }
-
- private:
-  std::function<bool(const ugm::FarmTask&)> fails_;
-};
 
 const ugm::CandidateScore& score_of(const ugm::Screening& s, const std::string& parameter) {
   const auto it = std::find_if(s.scores.begin(), s.scores.end(), [&](const ugm::CandidateScore& c) { return c.candidate.parameter == parameter; });
@@ -80,7 +52,7 @@ TEST_CASE("a candidate whose difference point fails on one seed is screened from
     const ugm::ModelParameters& p = *t.parameters;
     return p.failure != fit.failure && p.value("alpha") > alpha_base + 0.5 * alpha_step && (every_seed || t.options.packing_seed == 2);
   };
-  FailingFarm one_seed([&](const ugm::FarmTask& t) { return alpha_ahead(t, false); });
+  ugm::test::FailingFarm one_seed([&](const ugm::FarmTask& t) { return alpha_ahead(t, false); });
   const fs::path db = dir / "runs.sqlite";
   ugm::JointObjective with_failure({db, &one_seed}, {data}, ugm::ObjectiveSpec{}, fit, 3, run, 1);
   const ugm::Screening partial = ugm::screen_candidates(with_failure, fit, fitted, candidates, 0.10);
@@ -106,7 +78,7 @@ TEST_CASE("a candidate whose difference point fails on one seed is screened from
   // pairs are left, so alpha is not screened and says why; mu_wall is screened as ever.
   for (ugm::Candidate& c : candidates)
     if (c.parameter == "alpha") c.step *= 2.0;
-  FailingFarm every_seed([&](const ugm::FarmTask& t) { return alpha_ahead(t, true); });
+  ugm::test::FailingFarm every_seed([&](const ugm::FarmTask& t) { return alpha_ahead(t, true); });
   ugm::JointObjective all_fail({db, &every_seed}, {data}, ugm::ObjectiveSpec{}, fit, 3, run, 1);
   const ugm::Screening none = ugm::screen_candidates(all_fail, fit, fitted, candidates, 0.10);
   CHECK(score_of(none, "alpha").not_screened.find("0 of 3 seed pairs ran at both points") != std::string::npos);
