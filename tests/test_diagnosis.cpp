@@ -18,6 +18,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include "calib/diagnosis.hpp"
@@ -82,6 +83,20 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth) {
   return c;
 }
 
+// The verdict of a planted-effect test: a cause, that candidate alone, its interval holding the
+// planted value and its extended fit predicting the held-out data better; its confirmation.
+const ugm::CandidateConfirmation& the_only_cause(const ugm::Diagnosis& d, const std::string& label, const std::string& parameter, double planted) {
+  REQUIRE(d.verdict.kind == "cause");
+  REQUIRE(d.verdict.causes == std::vector<std::string>{label});
+  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
+                                  [&](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == parameter; });
+  REQUIRE(cause != d.confirmations.end());
+  CHECK(cause->low <= planted);
+  CHECK(cause->high >= planted);
+  CHECK(cause->predicts_better());
+  return *cause;
+}
+
 }  // namespace
 
 TEST_CASE("diagnose names a planted seating offset and nothing else, holds its value and predicts the held-out graded mix better", "[diagnosis][simulation]") {
@@ -112,17 +127,10 @@ TEST_CASE("diagnose names a planted seating offset and nothing else, holds its v
   INFO(d.verdict.text);
   CHECK(d.calibration == std::vector<std::string>{"mini_crush"});  // the fit's experiment first, whatever the order given
   CHECK(d.held_out == std::vector<std::string>{"mini_graded"});
-  REQUIRE(d.verdict.kind == "cause");
-  REQUIRE(d.verdict.causes == std::vector<std::string>{"instrument miscalibrated: seating_offset_mm"});
-  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
-                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "seating_offset_mm"; });
-  REQUIRE(cause != d.confirmations.end());
-  CHECK(cause->low <= 0.3);
-  CHECK(cause->high >= 0.3);
-  CHECK(cause->predicts_better());
-  REQUIRE(cause->held_out.size() == 1);
-  CHECK(cause->held_out[0].after.chi2 < cause->held_out[0].before.chi2);
-  CHECK(cause->fit.best.instrument == "miscalibrated");  // the extended fit is a fit file of the extended model
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "instrument miscalibrated: seating_offset_mm", "seating_offset_mm", 0.3);
+  REQUIRE(cause.held_out.size() == 1);
+  CHECK(cause.held_out[0].after.chi2 < cause.held_out[0].before.chi2);
+  CHECK(cause.fit.best.instrument == "miscalibrated");  // the extended fit is a fit file of the extended model
   CHECK(d.runs_simulated > 0);
 
   // Without provenance: the same verdict, every run taken from the database.
@@ -149,15 +157,8 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   INFO(d.verdict.text);
-  REQUIRE(d.verdict.kind == "cause");
-  REQUIRE(d.verdict.causes == std::vector<std::string>{"fragments split: next_sieve_share"});
-  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
-                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "next_sieve_share"; });
-  REQUIRE(cause != d.confirmations.end());
-  CHECK(cause->low <= 0.4);
-  CHECK(cause->high >= 0.4);
-  CHECK(cause->predicts_better());
-  CHECK(cause->fit.best.fragments == "split");
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "fragments split: next_sieve_share", "next_sieve_share", 0.4);
+  CHECK(cause.fit.best.fragments == "split");
 }
 
 TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model made", "[diagnosis][simulation]") {
@@ -203,22 +204,15 @@ TEST_CASE("diagnose names a planted compliance error on 8 repetitions and nothin
   CHECK(fit.parameters.value("E_GPa") < 40.0);  // the base fit took the error into E (45 GPa made the data)
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
   INFO(d.verdict.text);
-  REQUIRE(d.verdict.kind == "cause");
-  REQUIRE(d.verdict.causes == std::vector<std::string>{"instrument miscalibrated: compliance_error_mm_per_kN"});
-  const auto cause = std::find_if(d.confirmations.begin(), d.confirmations.end(),
-                                  [](const ugm::CandidateConfirmation& c) { return c.candidate.parameter == "compliance_error_mm_per_kN"; });
-  REQUIRE(cause != d.confirmations.end());
-  CHECK(cause->low <= 0.08);
-  CHECK(cause->high >= 0.08);
-  CHECK(cause->predicts_better());
-  CHECK(cause->fit.best.instrument == "miscalibrated");
-  CHECK(cause->fit.json["parameters"]["compliance_error_mm_per_kN"]["fitted"] == true);
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "instrument miscalibrated: compliance_error_mm_per_kN", "compliance_error_mm_per_kN", 0.08);
+  CHECK(cause.fit.best.instrument == "miscalibrated");
+  CHECK(cause.fit.json["parameters"]["compliance_error_mm_per_kN"]["fitted"] == true);
 
-  const ugm::MeasuredTargets& read = cause->fit.experiments.front().targets;
+  const ugm::MeasuredTargets& read = cause.fit.experiments.front().targets;
   const ugm::MeasuredTargets as_recorded = ugm::measured_targets(spheres, ugm::diagnosis_objective(fit, {spheres, graded}), 8);
   const std::size_t top = read.levels_N.size() - 1;
   CHECK(as_recorded.compression_mean_m[top] - read.compression_mean_m[top] ==
-        Approx(1e-6 * cause->fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
+        Approx(1e-6 * cause.fit.best.value("compliance_error_mm_per_kN") * read.levels_N[top]).epsilon(1e-6));
 
   ugm::FitSpec refused;
   refused.fit = {"E_GPa", "sigma_w_MPa", "compliance_error_mm_per_kN"};
