@@ -4,7 +4,7 @@ set output 'diagnosis_planted_fragments_signature_dense_35kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'dense_35kN: no misfit beyond the noise: the curve (chi2 1.07 on 10, p 1), Bg (z^2 3.92, p 0.048), the sieves (chi2 11.6 on 9, p 0.24)' noenhanced font 'Sans,8'
+set title 'dense_35kN: no misfit beyond the noise: the curve (chi2 0.896 on 10, p 1), Bg (z^2 3.91, p 0.048), the sieves (chi2 11 on 9, p 0.27)' noenhanced font 'Sans,8'
 set ylabel 'z = (simulated - measured) / noise'
 set style fill solid 0.6
 set boxwidth 0.7

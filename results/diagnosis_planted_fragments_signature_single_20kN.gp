@@ -4,7 +4,7 @@ set output 'diagnosis_planted_fragments_signature_single_20kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN: no misfit beyond the noise: the curve (chi2 0.709 on 10, p 1), Bg (z^2 0.975, p 0.32), the sieves (chi2 0.289 on 7, p 1)' noenhanced font 'Sans,8'
+set title 'single_20kN: no misfit beyond the noise: the curve (chi2 2.38 on 10, p 0.99), Bg (z^2 0.13, p 0.72), the sieves (chi2 0.501 on 7, p 1)' noenhanced font 'Sans,8'
 set ylabel 'z = (simulated - measured) / noise'
 set style fill solid 0.6
 set boxwidth 0.7

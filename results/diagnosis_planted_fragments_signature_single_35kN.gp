@@ -4,7 +4,7 @@ set output 'diagnosis_planted_fragments_signature_single_35kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_35kN: no misfit beyond the noise: the curve (chi2 2.3 on 10, p 0.99), Bg (z^2 0.55, p 0.46), the sieves (chi2 4.65 on 9, p 0.86)' noenhanced font 'Sans,8'
+set title 'single_35kN: no misfit beyond the noise: the curve (chi2 4.37 on 10, p 0.93), Bg (z^2 0.403, p 0.53), the sieves (chi2 5.49 on 9, p 0.79)' noenhanced font 'Sans,8'
 set ylabel 'z = (simulated - measured) / noise'
 set style fill solid 0.6
 set boxwidth 0.7
