@@ -111,9 +111,13 @@ TEST_CASE("diagnose names a planted seating offset and nothing else, holds its v
 
   // First with every run of the extended model failing (its instrument is miscalibrated; no
   // screening run's is): the screening lands, the offset is named, and its judgement stops on the
-  // failed run, which the diagnosis reports instead of ending there. Nothing is a cause.
+  // failed run, which the diagnosis reports instead of ending there. Nothing is a cause. (The
+  // offset alone is screened: the test's farm simulates one run at a time, and the runs it lands
+  // are reused below.)
   ugm::test::FailingFarm extended_fails([](const ugm::FarmTask& t) { return t.parameters->instrument == "miscalibrated"; });
-  const ugm::Diagnosis stopped = ugm::diagnose({dir / "runs.sqlite", &extended_fails}, fit, {graded, spheres}, spec);
+  ugm::DiagnosisSpec offset_alone = spec;
+  offset_alone.candidates = {"seating_offset_mm"};
+  const ugm::Diagnosis stopped = ugm::diagnose({dir / "runs.sqlite", &extended_fails}, fit, {graded, spheres}, offset_alone);
   INFO(stopped.verdict.text);
   REQUIRE(stopped.not_judged.size() == 1);
   CHECK(stopped.not_judged[0].rfind("instrument miscalibrated: seating_offset_mm: made to fail by the test", 0) == 0);
