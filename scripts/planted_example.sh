@@ -9,7 +9,8 @@
 # single_20kN and dense_35kN held out).
 # Why not all four at K = 3: dense_50kN's runs are the slowest (about 90 s each) and its held-out
 # chi2 the noisiest (at K = 2 its gain's jackknife was [-109, 181], where dense_35kN's was
-# [4.9, 36.9]); with it the diagnosis is about 3 hours on the 2-core VM, without it about 80 min.
+# [4.9, 36.9]); with it the diagnosis is about 3 hours on the 2-core VM, without it 86 min
+# (measured 2026-12-23: 246 runs, results/README).
 # EXPERIMENTS="single_35kN single_20kN dense_35kN dense_50kN" runs the whole set.
 # Nothing tells diagnose what was planted; each dataset's provenance records it. A run or a
 # packing already recorded (the database and cache given) is reused, and a dataset or fit already
@@ -18,8 +19,9 @@
 # Cost on the 2-core VM: the three dense packings (shared by both dense experiments) and six
 # dense runs, about 45 min (dense_50kN may be made beside dense_35kN: 28 min); the fit about 3 min;
 # the diagnosis's screening 14 parameter points a seed pair and experiment (a dense_35kN run
-# about 70 s, a single-size run a few seconds); each extended fit about 76 single-size runs and
-# its held-out predictions K runs per held-out experiment.
+# 123-338 s on one thread, two at a time through the run queue; a single-size run about 1 s);
+# each extended fit about 76-114 single-size runs (114 at K = 3) and its held-out predictions K
+# runs per held-out experiment.
 #
 # usage: [DB=FILE] [SEEDS=K] [EXPERIMENTS="ID ..."] scripts/planted_example.sh UGMCALIB WORK_DIR [CACHE_DIR]
 #   writes WORK_DIR/experiments/planted_fragments/<id>/, WORK_DIR/results/ (the fit and the
