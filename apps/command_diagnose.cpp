@@ -173,6 +173,13 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     md << "### " << c.candidate.label() << "\n\n" << c.candidate.parameter << " = " << fixed(c.value, 4) << ", 95 % [" << fixed(c.low, 4) << ", "
        << fixed(c.high, 4) << "] (" << c.interval_method << "); extended fit objective " << fixed(c.fit.json.value("objective", 0.0))
        << " over " << c.fit.json.value("dem_runs", 0) << " runs.\n\n";
+    if (c.profile) {
+      md << "Its profile on the calibration set (chi2 after the base parameters' Gauss-Newton step at each count; within "
+         << fixed(profile_chi2_95) << " of the best: the interval):\n\n| " << c.candidate.parameter << " | chi2 |\n|---|---|\n";
+      for (const CountProfile::Row& r : c.profile->rows)
+        md << "| " << r.count << " | " << (r.failed.empty() ? fixed(r.chi2) : "not evaluated: " + r.failed) << (r.count == c.profile->best ? " (best)" : "") << " |\n";
+      md << "\n";
+    }
     if (c.held_out.empty()) {
       md << "No experiment was held out from the fit, so the extension cannot be judged on data it did not see.\n\n";
       continue;
@@ -214,6 +221,7 @@ void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* far
   if (!fit.preparation.is_null() && fit.preparation != nlohmann::json::parse(preparation_json(spec.run.preparation).dump()))
     std::cerr << "warning: " << o.params << " was fitted on specimens prepared as " << fit.preparation.dump() << "; diagnosing with "
               << preparation_json(spec.run.preparation).dump() << " (give the fit's preparation options)\n";
+  take_fits_speed_control(fit.target_inertial_number, spec.run, o.params);
   std::vector<Experiment> experiments;
   for (const std::string& id : o.experiments) {
     experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
@@ -304,6 +312,7 @@ void add_diagnose_command(CLI::App& app, RunFarm* farm) {
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
+  add_target_inertial_number_option(*cmd, o->spec.run.target_inertial_number);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of the report, the figures and the extended fits")->capture_default_str();
   cmd->add_option("--name", o->name, "report stem: diagnosis_<name>.md (default: the calibration set's name)");

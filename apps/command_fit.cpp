@@ -334,6 +334,7 @@ void add_fit_command(CLI::App& app, RunFarm* farm) {
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
+  add_target_inertial_number_option(*cmd, o->spec.run.target_inertial_number);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of fit_<name>.json and its plots")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result file on stdout");

@@ -118,7 +118,8 @@ void run(ScatterOptions o, RunFarm* farm) {
   const std::int64_t study = db.begin_study("scatter", experiment.id,
                                             {{"params", o.params}, {"seeds", o.spec.seeds}, {"first_seed", o.spec.first_seed}, {"vary", o.spec.vary}, {"m", o.spec.m_values},
                                              {"preparation", preparation_json(o.spec.run.preparation)},
-                                             {"speed_mm_per_s", o.speed_mm_per_s > 0.0 ? nlohmann::json(o.speed_mm_per_s) : nlohmann::json(nullptr)}});
+                                             {"speed_mm_per_s", o.speed_mm_per_s > 0.0 ? nlohmann::json(o.speed_mm_per_s) : nlohmann::json(nullptr)},
+                                             {"target_inertial_number", o.spec.run.target_inertial_number}});
   ScatterStudy s;
   try {
     s = seed_scatter_study({db_path, farm}, experiment, parameters, o.spec, [&](const std::string& line) {
@@ -214,6 +215,7 @@ void add_scatter_command(CLI::App& app, RunFarm* farm) {
   cmd->add_option("--m", o->spec.m_values, "Weibull moduli, comma-separated (default: the parameter set's)")->delimiter(',');
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   add_preparation_options(*cmd, o->spec.run.preparation);
+  add_target_inertial_number_option(*cmd, o->spec.run.target_inertial_number);
   add_speed_option(*cmd, o->speed_mm_per_s, "fixed head speed; default: controlled by the inertial number");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");

@@ -108,6 +108,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--time-step-safety", o->run.time_step_safety, "time step / critical time step")->capture_default_str();
   add_threads_option(*cmd, o->run.threads, "OpenMP threads (default: all)");
   add_preparation_options(*cmd, o->run.preparation);
+  add_target_inertial_number_option(*cmd, o->run.target_inertial_number);
   cmd->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   cmd->add_option("--out", o->out, "folder for curve.csv, fractures.csv, summary.json (and snapshots)");
   cmd->add_flag("--vtk", o->vtk, "write ParaView snapshots (.vtp) at the preload, each quarter of Pmax, the peak and the end");

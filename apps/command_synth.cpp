@@ -84,6 +84,7 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--sieving-loss-max-percent", lab.sieving_loss_max_percent, "largest share of the mass lost in sieving")->capture_default_str();
   cmd->add_option("--mass-spread-g", lab.mass_spread_g, "specimen masses are nominal +- this")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
+  add_target_inertial_number_option(*cmd, o->spec.run.target_inertial_number);
   cmd->add_flag("--current-preparation", o->current_preparation,
                 "with --regenerate: prepare the specimens as the options above say (default: this build's), not as the provenance records");
   add_threads_option(*cmd, o->spec.run.threads, "OpenMP threads (default: all)");

@@ -102,6 +102,10 @@ void run(const ValidateOptions& o, RunFarm* farm) {
       std::cerr << "warning: " << o.params << " was fitted on specimens prepared as " << fitted_on->dump() << "; validating on "
                 << here.dump() << " (give the fit's preparation options to validate on its specimens)\n";
   }
+  {
+    std::ifstream in(o.params);
+    take_fits_speed_control(target_inertial_number_of_fit(nlohmann::json::parse(in, nullptr, false), o.params), spec.run, o.params);
+  }
   std::vector<Experiment> experiments;
   for (const auto& id : o.experiments) {
     experiments.push_back(load_experiment_and_warn(id, o.experiments_root));
@@ -207,6 +211,7 @@ void add_validate_command(CLI::App& app, RunFarm* farm) {
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");
   cmd->add_option("--cache", o->spec.run.cache_dir, "packing cache folder")->capture_default_str();
   add_preparation_options(*cmd, o->spec.run.preparation);
+  add_target_inertial_number_option(*cmd, o->spec.run.target_inertial_number);
   cmd->add_option("--db", o->db, "run database (default: $UGMCALIB_DB, else ugmcalib-runs.sqlite here)");
   cmd->add_option("--out", o->out, "folder of the validation file and plots")->capture_default_str();
   cmd->add_option("--name", o->name, "file stem: <name>.json, <name>_<experiment>.png")->capture_default_str();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <thread>
 
 #include "io/atomic_file.hpp"
@@ -108,6 +109,13 @@ void add_speed_option(CLI::App& cmd, double& speed_mm_per_s, const std::string& 
       ->check(number_in(max_head_speed_mm_per_s, "a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s", "MM_PER_S"));
 }
 
+void add_target_inertial_number_option(CLI::App& cmd, double& target_inertial_number) {
+  cmd.add_option("--target-inertial-number", target_inertial_number,
+                 "the inertial number the controlled head speed aims at; lower keeps fracture cascades quasi-static at the cost of more steps")
+      ->check(number_in(max_target_inertial_number, "an inertial number in (0, " + number_text(max_target_inertial_number) + "]", "I"))
+      ->capture_default_str();
+}
+
 void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
   cmd.add_option("--layers", preparation.layers, "specimen filled in this many layers, each deposited and settled")
       ->check(CLI::Range(1, 50))
@@ -152,6 +160,18 @@ void add_preparation_options(CLI::App& cmd, PreparationSpec& preparation) {
                  "move the spheres whose top stands more than this fraction of the largest diameter above the median surface into the hollows; 0: none")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+}
+
+void take_fits_speed_control(double fit_target_inertial_number, RunOptions& run, const std::string& fit_file) {
+  if (run.target_inertial_number == fit_target_inertial_number) return;
+  if (run.default_speed_control()) {
+    run.target_inertial_number = fit_target_inertial_number;
+    std::cerr << "note: " << fit_file << " was fitted with the head speed controlled to I = " << number_text(fit_target_inertial_number)
+              << "; simulating so\n";
+    return;
+  }
+  std::cerr << "warning: " << fit_file << " was fitted with the head speed controlled to I = " << number_text(fit_target_inertial_number)
+            << "; simulating at --target-inertial-number " << number_text(run.target_inertial_number) << "\n";
 }
 
 CLI::Validator positive_number() { return number_in(HUGE_VAL, "a number > 0", "NUMBER > 0"); }

@@ -29,6 +29,13 @@ void add_threads_option(CLI::App& command, int& threads, const std::string& desc
 // --layers, --levelling-plate-N, --handover-rms-speed-mm-per-s: how the specimen is built.
 void add_preparation_options(CLI::App& command, PreparationSpec& preparation);
 void add_speed_option(CLI::App& command, double& speed_mm_per_s, const std::string& description);
+// --target-inertial-number: what the controlled head speed aims at, in (0, max_target_inertial_number].
+void add_target_inertial_number_option(CLI::App& command, double& target_inertial_number);
+
+// A fit's runs were controlled to its own target inertial number: a command simulating at the fit
+// (diagnose, validate) takes it where --target-inertial-number was left at the default, and warns
+// where it was given another.
+void take_fits_speed_control(double fit_target_inertial_number, RunOptions& run, const std::string& fit_file);
 
 // A CLI11 check for a finite number > 0 whose message is short: CLI::PositiveNumber prints its
 // range up to 1.8e308 in 309 digits.

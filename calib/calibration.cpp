@@ -398,6 +398,7 @@ FitResult run_fit(const RunPlace& database, const std::vector<Experiment>& exper
   // How the model's specimens were prepared (the fit's parameters hold for this preparation).
   out["packing_version"] = generator_version_of(spec.run.preparation);
   out["preparation"] = preparation_json(spec.run.preparation);
+  if (!spec.run.default_speed_control()) out["target_inertial_number"] = spec.run.target_inertial_number;
   db.finish_study(study, "done", out);
 
   result.json = out;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "calib/count_profile.hpp"
 #include "calib/instrument_reading.hpp"
 #include "calib/joint_objective.hpp"
 #include "calib/run_database.hpp"
@@ -176,6 +177,13 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   const int calibration_experiments = static_cast<int>(fit.experiments.size());
   const int per_experiment = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K;
   plan.extended_fit_runs_at_most = per_experiment * calibration_experiments;
+  // A count's profile: K runs per calibration experiment at each count above the base.
+  int profiled_counts = 0;
+  for (const Candidate& c : chosen_candidates(fit, spec))
+    if (is_whole_number_parameter(c.parameter))
+      if (const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter))
+        profiled_counts = std::max(profiled_counts, static_cast<int>(d->search_upper - fit.parameters.value(c.parameter)));
+  plan.extended_fit_runs_at_most += profiled_counts * K * calibration_experiments;
   // Leaving each calibration experiment out: two refits on the others and two predictions of it.
   if (calibration_experiments >= 2)
     plan.extended_fit_runs_at_most += calibration_experiments * (2 * per_experiment * (calibration_experiments - 1) + 2 * K);
@@ -192,6 +200,7 @@ nlohmann::ordered_json CandidateConfirmation::to_json() const {
           {"value", value},
           {"ci95", {low, high}},
           {"interval_method", interval_method},
+          {"count_profile", profile ? profile->to_json() : nlohmann::ordered_json(nullptr)},
           {"extended_fit_objective", fit.json.value("objective", 0.0)},
           {"extended_fit_chi2_per_dof", fit.json.value("chi2_per_dof", 0.0)},
           {"extended_fit_runs", fit.json.value("dem_runs", 0)},
@@ -309,6 +318,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   std::vector<CauseSummary> summaries;
   const double z95 = gsl_cdf_ugaussian_Pinv(0.975);
   int refits = 0;
+  std::optional<JointObjective> calibration_objective;  // the calibration set alone: a count's profile must not see the held-out data
   while (!queue.empty() && refits < diagnosis_max_refits) {
     const std::size_t index = queue.front();
     queue.erase(queue.begin());
@@ -373,15 +383,33 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     fs.parallel_seeds = spec.parallel_seeds;
     fs.max_evals = spec.refit_max_evals;
     fs.jacobian_step_relative = spec.jacobian_step_relative;
-    const double linear_low = base_value + on_calibration.step - z95 * on_calibration.step_stderr;
-    const double linear_high = base_value + on_calibration.step + z95 * on_calibration.step_stderr;
     if (is_whole_number_parameter(c.parameter)) {
-      // A count cannot be searched continuously: the base parameters refitted at the count the
-      // step rounds to, its interval the linear one widened to whole numbers.
-      conf.value = start.value(c.parameter);
-      conf.low = std::max(d->physical.lower, std::floor(linear_low));
-      conf.high = std::min(d->physical.upper, std::ceil(linear_high));
-      conf.interval_method = "a whole number: the base parameters refitted at the Gauss-Newton step's rounding; the calibration set's score's linear 95 % interval widened to whole numbers";
+      // A count cannot be searched continuously, and one linear step from the base undershoots a
+      // saturating effect: its profile over the counts on the calibration set (count_profile.hpp),
+      // then the base parameters refitted at the best count. (Until 2026-12-23 the count the step
+      // rounded to, its interval the linear one widened to whole numbers: [1, 3] for a planted 5.)
+      say("profiling " + c.parameter + " over the counts " + number_text(base_value) + "-" + number_text(d->search_upper) + " on the calibration set");
+      try {
+        if (!calibration_objective) {
+          calibration_objective.emplace(database, calibration, objective_spec, fit.parameters, K, spec.run, spec.parallel_seeds);
+          calibration_objective->evaluate(fit.parameters, landed, /*pool_seed_scatter=*/true);
+        }
+        conf.profile = profile_count(*calibration_objective, with_candidate_variant(fit.parameters, c), c.parameter,
+                                     static_cast<int>(d->search_upper), fit.fitted, out.screening.base_directions(calibration_row_set, Eigen::all), landed);
+      } catch (const std::runtime_error& failed) {
+        say("  " + c.label() + ": not judged: " + failed.what());
+        CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
+        s.failure = failed.what();
+        summaries.push_back(s);
+        out.not_judged.push_back(c.label() + ": " + failed.what());
+        continue;
+      }
+      for (const CountProfile::Row& r : conf.profile->rows)
+        say("  " + c.parameter + " = " + std::to_string(r.count) + ": chi2 " + (r.failed.empty() ? number_text(std::round(r.chi2 * 100) / 100) : "not evaluated (" + r.failed + ")"));
+      start = conf.profile->start;
+      conf.value = conf.profile->best;
+      conf.low = conf.profile->low, conf.high = conf.profile->high;
+      conf.interval_method = "a whole number: its profile over the counts on the calibration set (at each, the base parameters' Gauss-Newton step), the counts within chi2 3.84 of the best; the base parameters refitted at the best";
     } else {
       // Searched with the base parameters. An instrument's parameter too: each point reads the record
       // its own way (no run of its own). Until 2026-12-22 an instrument's step value stood and only

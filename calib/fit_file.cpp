@@ -75,6 +75,14 @@ ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::
   return u;
 }
 
+double target_inertial_number_of_fit(const nlohmann::json& fit, const std::filesystem::path& file) {
+  if (!fit.is_object() || !fit.contains("target_inertial_number")) return default_target_inertial_number;
+  const nlohmann::json& t = fit["target_inertial_number"];
+  if (!t.is_number() || !(t.get<double>() > 0.0) || t.get<double>() > 1e-3)
+    throw std::invalid_argument(file.string() + ": field 'target_inertial_number': expected an inertial number in (0, 0.001], got " + t.dump());
+  return t.get<double>();
+}
+
 FitRecord fit_record_from_file(const std::filesystem::path& file) {
   FitRecord r;
   r.file = file;
@@ -114,6 +122,7 @@ FitRecord fit_record_from_file(const std::filesystem::path& file) {
     throw std::invalid_argument(file.string() + ": field 'seeds.count': expected a whole number >= 1, got " + seeds.dump());
   r.seeds = seeds["count"].get<int>();
   if (j.contains("preparation")) r.preparation = j["preparation"];
+  r.target_inertial_number = target_inertial_number_of_fit(j, file);
   return r;
 }
 

@@ -12,6 +12,7 @@
 
 #include "calib/objective.hpp"
 
+#include "core/loading_protocol.hpp"
 #include "core/model_parameters.hpp"
 
 namespace ugm {
@@ -30,6 +31,10 @@ struct ParameterUncertainty {
 };
 ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file);
 
+// A fit file's `target_inertial_number` (the default where it has none); throws naming the file
+// and the field on a value that is no inertial number in (0, 0.001].
+double target_inertial_number_of_fit(const nlohmann::json& fit, const std::filesystem::path& file);
+
 // Everything a diagnosis takes from a fit file: the model at the fit, what was fitted and its
 // covariance, the calibration set, the objective and the seeds it was fitted with.
 struct FitRecord {
@@ -41,6 +46,9 @@ struct FitRecord {
   ObjectiveSpec objective;
   int seeds = 0;
   nlohmann::json preparation;            // null for a fit from before issue 14
+  // What its runs' head speed control aimed at (`target_inertial_number`, written where it was not
+  // the default): a diagnosis or validation simulates the same way unless told otherwise.
+  double target_inertial_number = default_target_inertial_number;
 };
 // Throws naming the file and field on anything missing or malformed.
 FitRecord fit_record_from_file(const std::filesystem::path& file);

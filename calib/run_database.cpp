@@ -254,12 +254,13 @@ std::int64_t RunDatabase::begin_run(const Experiment& e, const ModelParameters& 
   std::vector<std::filesystem::path> files{e.definition_file};
   for (const auto& r : e.repetitions)
     if (!r.curve_file.empty()) files.push_back(r.curve_file);
-  const nlohmann::ordered_json options = {
+  nlohmann::ordered_json options = {
       {"speed_mm_per_s", o.speed_mm_per_s ? nlohmann::ordered_json(*o.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", o.time_step_safety},
       {"record_every_mm", o.record_every_mm},
       {"specimen_mass_g", e.mass_g},
       {"preparation", preparation_json(o.preparation)}};
+  if (!o.default_speed_control()) options["target_inertial_number"] = o.target_inertial_number;  // recorded where it differs, as in the key
   // The table's columns of the base model's parameters (schema 1), named from the parameter table;
   // every parameter, a variant's included, is in parameters_json.
   const std::vector<std::string> columns = base_parameter_columns();
@@ -358,6 +359,7 @@ RunResult RunDatabase::load_result(std::int64_t id) {
   if (options["speed_mm_per_s"].is_number()) r.options.speed_mm_per_s = options["speed_mm_per_s"].get<double>();
   r.options.time_step_safety = options["time_step_safety"].get<double>();
   r.options.record_every_mm = options["record_every_mm"].get<double>();
+  r.options.target_inertial_number = options.value("target_inertial_number", default_target_inertial_number);
   // Runs recorded before the preparation was were made from packing-v2's single pour.
   r.options.preparation = options.contains("preparation")
                               ? preparation_from_json(options["preparation"], "run " + std::to_string(id) + " options_json.preparation")

@@ -247,6 +247,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
   nlohmann::ordered_json run_json = {{"time_step_safety", spec.run.time_step_safety},
                                      {"speed_mm_per_s", spec.run.speed_mm_per_s ? nlohmann::ordered_json(*spec.run.speed_mm_per_s)
                                                                                 : nlohmann::ordered_json(nullptr)}};
+  if (!spec.run.default_speed_control()) run_json["target_inertial_number"] = spec.run.target_inertial_number;
   if (!spec.run.preparation.is_legacy()) run_json["preparation"] = preparation_json(spec.run.preparation);
   dataset["provenance"] = {{"kind", "synthetic"},
                            {"source", describe(spec)},
@@ -296,6 +297,7 @@ SynthSpec synth_spec_from_provenance(const Experiment& dataset) {
   const nlohmann::json run = g.value("run", nlohmann::json::object());
   if (run.contains("time_step_safety")) spec.run.time_step_safety = run["time_step_safety"].get<double>();
   if (run.contains("speed_mm_per_s") && run["speed_mm_per_s"].is_number()) spec.run.speed_mm_per_s = run["speed_mm_per_s"].get<double>();
+  if (run.contains("target_inertial_number")) spec.run.target_inertial_number = run["target_inertial_number"].get<double>();
   // Datasets made before the preparation was recorded were made by the single pour of packing-v2.
   spec.run.preparation = run.contains("preparation") ? preparation_from_json(run["preparation"], where + ".run.preparation'")
                                                      : PreparationSpec::legacy();

@@ -30,6 +30,7 @@ json options_json(const RunOptions& o) {
           {"speed_mm_per_s", o.speed_mm_per_s ? json(*o.speed_mm_per_s) : json(nullptr)},
           {"time_step_safety", o.time_step_safety},
           {"record_every_mm", o.record_every_mm},
+          {"target_inertial_number", o.target_inertial_number},
           {"cache_dir", o.cache_dir.string()},
           {"threads", o.threads},
           {"preparation", preparation_json(o.preparation)}};
@@ -43,6 +44,7 @@ RunOptions options_from_json(const json& j) {
   if (!field(j, "speed_mm_per_s", where).is_null()) o.speed_mm_per_s = get<double>(j, "speed_mm_per_s", where);
   o.time_step_safety = get<double>(j, "time_step_safety", where);
   o.record_every_mm = get<double>(j, "record_every_mm", where);
+  o.target_inertial_number = get<double>(j, "target_inertial_number", where);
   o.cache_dir = get<std::string>(j, "cache_dir", where);
   o.threads = get<int>(j, "threads", where);
   o.preparation = preparation_from_json(field(j, "preparation", where), "run message options.preparation");

@@ -32,6 +32,11 @@ void RunOptions::validate() const {
                    *speed_mm_per_s, "a head speed in (0, " + number_text(max_head_speed_mm_per_s) + "] mm/s");
   require_option(time_step_safety > 0.0 && time_step_safety <= 1.0, "--time-step-safety", time_step_safety,
                  "a fraction of the critical time step in (0, 1]");
+  // The control overshoots its target by up to ~1.5x (loading_protocol.hpp): a target above 0.8 of
+  // the limit would fail the rate check by design.
+  require_option(std::isfinite(target_inertial_number) && target_inertial_number > 0.0 &&
+                     target_inertial_number <= max_target_inertial_number,
+                 "--target-inertial-number", target_inertial_number, "an inertial number in (0, " + number_text(max_target_inertial_number) + "]");
   require_option(record_every_mm > 0.0 && record_every_mm <= 10.0, "record_every_mm", record_every_mm, "a spacing in (0, 10] mm");
   require_option(threads >= 0, "--threads", threads, "at least 1 thread (0: OpenMP's default)");
   preparation.validate();
@@ -49,6 +54,7 @@ std::string simulation_key(const Experiment& e, const ModelParameters& parameter
       {"speed_mm_per_s", options.speed_mm_per_s ? nlohmann::ordered_json(*options.speed_mm_per_s) : nlohmann::ordered_json(nullptr)},
       {"time_step_safety", options.time_step_safety},
       {"record_every_mm", options.record_every_mm}};
+  if (!options.speed_mm_per_s && !options.default_speed_control()) j["target_inertial_number"] = options.target_inertial_number;
   return sha256_hex(j.dump());
 }
 
@@ -125,6 +131,7 @@ RunResult simulate(const Experiment& experiment, const ModelParameters& paramete
   loading.pmax_N = units::kN_to_N(experiment.pmax_kN);
   loading.density_kg_m3 = spec.density_kg_m3;
   if (options.speed_mm_per_s) loading.fixed_speed_m_per_s = units::mm_to_m(*options.speed_mm_per_s);
+  loading.target_inertial_number = options.target_inertial_number;
   loading.time_step_safety = options.time_step_safety;
   loading.record_every_m = units::mm_to_m(options.record_every_mm);
 
@@ -183,7 +190,7 @@ nlohmann::ordered_json RunResult::summary_json() const {
   j["time_step_safety_factor"] = compression.time_step_safety;
   j["critical_time_step_s"] = compression.critical_time_step_s;
   j["head_speed"] = options.speed_mm_per_s ? "fixed" : "controlled by inertial number";
-  if (!options.speed_mm_per_s) j["target_inertial_number"] = default_target_inertial_number;
+  if (!options.speed_mm_per_s) j["target_inertial_number"] = options.target_inertial_number;
   j["wall_s"] = wall_s;
   j["packing_wall_s"] = packing_from_cache ? 0.0 : packing_wall_s;
   j["particle_steps_per_s"] = particle_steps_per_s;

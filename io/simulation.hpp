@@ -23,6 +23,12 @@ struct RunOptions {
   std::uint64_t packing_seed = 1;
   std::uint64_t strength_seed = 1;
   std::optional<double> speed_mm_per_s;   // none: head speed controlled by the inertial number
+  // The inertial number the controlled head speed aims at (core/loading_protocol.hpp). Below the
+  // default, a design whose fracture cascades outrun the control (repeated fracture of a small
+  // specimen) stays under the quasi-static limit at the cost of more steps. Part of a run's key only
+  // where it differs from the default, so every run recorded before the option existed keeps its key.
+  double target_inertial_number = default_target_inertial_number;
+  bool default_speed_control() const { return target_inertial_number == default_target_inertial_number; }
   double time_step_safety = 0.35;
   double record_every_mm = 0.05;          // P_z(u_z) is recorded at least this often
   std::filesystem::path cache_dir = ".ugmcalib-cache";
@@ -34,7 +40,8 @@ struct RunOptions {
 
   // Throws std::invalid_argument naming the option, its value and the range expected: a fixed
   // speed finite and in (0, max_head_speed_mm_per_s], time_step_safety in (0, 1], record_every_mm
-  // in (0, 10], threads >= 0. Called before anything is recorded.
+  // in (0, 10], target_inertial_number in (0, 0.8 max_quasi_static_inertial_number], threads >= 0.
+  // Called before anything is recorded.
   void validate() const;
 };
 
@@ -44,6 +51,7 @@ inline constexpr double max_head_speed_mm_per_s = 1000.0;
 // A run whose largest inertial number after the preload exceeds this is not quasi-static (MODEL.md
 // §8 aims at 5.5e-4; every shipped run stays below 7e-4): it is recorded as failed, never reused.
 inline constexpr double max_quasi_static_inertial_number = 1e-3;
+inline constexpr double max_target_inertial_number = 0.8 * max_quasi_static_inertial_number;
 
 struct FractureRecord {
   std::uint32_t particle;

@@ -14,7 +14,9 @@
 #        mini_graded by default; mini_crush swaps the roles, as tests/test_diagnosis.cpp); PLANTED (the
 #        planted rows to run, by name without "planted_", default all; "none" for the nulls alone);
 #        FIXTURES (the folder holding mini_graded and mini_crush, default tests/experiments: another
-#        design, a heavier load say, in copies of them); REPETITIONS (the synthetic repetitions, 4).
+#        design, a heavier load say, in copies of them); REPETITIONS (the synthetic repetitions, 4);
+#        TARGET_INERTIAL_NUMBER (the head speed control's target for every run, synth's and the fit's;
+#        diagnose takes the fit's; default the program's).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
@@ -22,6 +24,8 @@ ugm=${UGMCALIB:-build/apps/ugmcalib}
 out=$1 nulls=${2:-5} k=${3:-4}
 fit_on=${FIT_ON:-mini_graded} planted=${PLANTED:-all}
 fixtures=${FIXTURES:-tests/experiments} repetitions=${REPETITIONS:-4}
+speed=()
+[ -z "${TARGET_INERTIAL_NUMBER:-}" ] || speed=(--target-inertial-number "$TARGET_INERTIAL_NUMBER")
 [[ $repetitions =~ ^[0-9]+$ && $repetitions -ge 2 ]] || { echo "$0: REPETITIONS: a whole number >= 2, not '$repetitions'" >&2; exit 2; }
 for e in mini_graded mini_crush; do [ -f "$fixtures/$e/experiment.json" ] || { echo "$0: FIXTURES: no $fixtures/$e/experiment.json" >&2; exit 2; }; done
 case $fit_on in mini_graded) held_out=mini_crush ;; mini_crush) held_out=mini_graded ;; *) echo "$0: FIT_ON: mini_graded or mini_crush, not '$fit_on'" >&2; exit 2 ;; esac
@@ -42,10 +46,10 @@ one() {  # name, seed offset, then the synth model options of what is planted
   for e in mini_graded mini_crush; do
     "$ugm" synth --experiment "$fixtures/$e" --out "$w/$e" --repetitions "$repetitions" \
       --packing-seeds $(seq $p1 $((p1 + repetitions - 1))) --strength-seeds $(seq $s1 $((s1 + repetitions - 1))) \
-      --noise-seed $((offset + 1)) --sigma-w-MPa 200 --cache "$cache" --quiet "$@" > /dev/null
+      --noise-seed $((offset + 1)) --sigma-w-MPa 200 --cache "$cache" --quiet "${speed[@]}" "$@" > /dev/null
   done
   "$ugm" fit --experiment "$w/$fit_on" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --algorithm bobyqa --seeds $k --max-evals 12 \
-    --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/fit.txt"
+    --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet "${speed[@]}" > "$w/fit.txt"
   "$ugm" diagnose --params "$w/fit_$fit_on.json" --experiment "$w/$fit_on" --experiment "$w/$held_out" --refit-max-evals 10 \
     --cache "$cache" --db "$w/runs.sqlite" --out "$w" --quiet > "$w/diagnose.txt"
   local verdict kind
@@ -78,7 +82,7 @@ planted mu_wall 0 --mu-wall 0.3
   echo
   echo "Made by \`scripts/diagnosis_study.sh $out $nulls $k\` with $("$ugm" --version) on $(date -u +%Y-%m-%d). Each row: both mini"
   echo "experiments of $fixtures synthesised ($repetitions repetitions, sigma_w 200 MPa, the row's model), a base fit of E and sigma_w on $fit_on (BOBYQA, as the tests)"
-  echo "(K = $k, 12 evaluations), \`diagnose\` over $fit_on and the held-out $held_out (K = $k, refits of 10 evaluations)."
+  echo "(K = $k, 12 evaluations), \`diagnose\` over $fit_on and the held-out $held_out (K = $k, refits of 10 evaluations)${TARGET_INERTIAL_NUMBER:+, the head speed of every run controlled to I = $TARGET_INERTIAL_NUMBER}."
   echo
   echo "| dataset | planted | verdict | text | runs simulated by diagnose | wall |"
   echo "|---|---|---|---|---|---|"

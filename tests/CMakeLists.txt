@@ -45,6 +45,8 @@ foreach(case_and_pattern
     "speed_nan|105|--speed-mm-per-s nan|--speed-mm-per-s: value nan: expected a head speed in \\(0, 1000\\] mm/s"
     "speed_zero|105|--speed-mm-per-s 0|--speed-mm-per-s: value 0: expected a head speed in \\(0, 1000\\] mm/s\n"
     "speed_huge|105|--speed-mm-per-s 1e6|--speed-mm-per-s: value 1e6: expected a head speed"
+    "target_inertial_number_high|105|--target-inertial-number 0.0009|--target-inertial-number: value 0.0009: expected an inertial number in \\(0, 0.0008\\]"
+    "target_inertial_number_nan|105|--target-inertial-number nan|--target-inertial-number: value nan: expected an inertial number"
     "threads_zero|105|--threads 0|--threads: value 0: expected a whole number of threads >= 1"
     "time_step_safety|1|--time-step-safety 2|--time-step-safety 2: expected a fraction of the critical time step in \\(0, 1\\]"
     "cache_unwritable|1|--cache /proc/ugmcalib-no-cache|packing cache folder \\(--cache\\) '/proc/ugmcalib-no-cache' cannot be created")

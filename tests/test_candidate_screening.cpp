@@ -1,11 +1,8 @@
-// The screening on a planted effect: mini data made with particles that may fracture up to 4 times
-// (weakening repeated) where the base model breaks each once, screened at the base model with E,
-// sigma_w and Cw as the fitted directions. Every candidate is scored from recorded-or-simulated
-// runs through the objective; the planted one scores highest and its one-step estimate points to
-// more fractures. Measured at K = 4: LM 4.39 (raw p 0.036, 0.18 after Holm over 5 candidates)
-// against at most 1.95 for the others, so on this 100-sphere specimen the planted effect ranks
-// first but is not yet flagged; the planted-effect tests of `diagnose` (issue 16) need a base fit
-// and more power (the graded mini, more seeds).
+// The screening's candidates and their points (calib/candidate_screening.hpp): which candidates a
+// fit has, that a variant at its base value is the base model's point, and that points of different
+// variants with equal values are kept apart. (A planted repeated fracture screened on the 16 kN
+// mini was tested here until 2026-12-23: it ranked first, LM 4.39, but was never flagged. The
+// planted-effect test of `diagnose` in test_diagnosis.cpp, at 24 kN, now carries its checks.)
 
 #include <catch2/catch.hpp>
 
@@ -52,31 +49,3 @@ TEST_CASE("the builtin candidates: each variant's own parameter, the instrument'
   CHECK(std::none_of(with_mu_wall_fitted.begin(), with_mu_wall_fitted.end(), [](const ugm::Candidate& c) { return c.parameter == "mu_wall"; }));
 }
 
-TEST_CASE("the screening scores a planted repeated fracture above every other candidate", "[diagnosis][screening][simulation]") {
-  const fs::path dir = ugm::test::scratch("screening_repeated");
-  ugm::SynthSpec truth = ugm::default_synth_spec(4);
-  truth.parameters.set("sigma_w_MPa", 150.0);
-  truth.parameters.weakening = "repeated";
-  truth.parameters.set("max_fractures", 4.0);
-  truth.run.cache_dir = dir / "cache";
-  ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / "mini_crush").string()), truth, dir / "data");
-  const ugm::Experiment data = ugm::load_experiment((dir / "data").string());
-
-  ugm::ModelParameters fit;  // the base model, which the data were not made with
-  fit.set("sigma_w_MPa", 150.0);
-  ugm::RunOptions run;
-  run.cache_dir = dir / "cache";
-  ugm::JointObjective objective(dir / "runs.sqlite", {data}, ugm::ObjectiveSpec{}, fit, 4, run, 0);
-  const std::vector<std::string> fitted{"E_GPa", "sigma_w_MPa", "cw"};
-  const ugm::Screening s = ugm::screen_candidates(objective, fit, fitted, ugm::builtin_candidates(fit, fitted));
-  INFO(s.to_json().dump(1));
-  const auto best = std::max_element(s.scores.begin(), s.scores.end(),
-                                     [](const ugm::CandidateScore& a, const ugm::CandidateScore& b) { return a.test.statistic < b.test.statistic; });
-  REQUIRE(best != s.scores.end());
-  CHECK(best->candidate.parameter == "max_fractures");
-  CHECK(best->test.step > 0.0);  // the one-step estimate points towards more fractures per particle
-  CHECK(best->test.p_value < 0.1);
-  for (const ugm::CandidateScore& c : s.scores)
-    if (c.candidate.parameter == "next_sieve_share") CHECK(c.test.statistic == 0.0);  // without the sieves nothing sees it
-  CHECK(s.base_points == 7);  // the fit and two points per fitted parameter
-}

@@ -70,17 +70,31 @@ struct PlantedCase {
   ugm::FitRecord fit;
   ugm::DiagnosisSpec spec;
 };
-PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth) {
+// `truth.run`'s head speed control is every run's, the fit's and the diagnosis's too.
+PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::path& fixtures = ugm::test::fixtures) {
   truth.parameters.set("sigma_w_MPa", 200.0);
   truth.run.cache_dir = shared_cache();
-  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((ugm::test::fixtures / id).string()), truth, dir / id);
+  for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((fixtures / id).string()), truth, dir / id);
   PlantedCase c{ugm::load_experiment((dir / "mini_graded").string()), ugm::load_experiment((dir / "mini_crush").string()), {}, {}};
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
+  run.target_inertial_number = truth.run.target_inertial_number;
   c.fit = base_fit(dir, {c.spheres}, run, static_cast<int>(truth.packing_seeds.size()));  // the base model: the record read as it is
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
   return c;
+}
+
+// Copies of both mini fixtures loaded to another Pmax (a design with more fracture).
+fs::path fixtures_loaded_to(const fs::path& dir, double pmax_kN) {
+  for (const char* id : {"mini_graded", "mini_crush"}) {
+    fs::create_directories(dir / id);
+    std::ifstream in(ugm::test::fixtures / id / "experiment.json");
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    j["test"]["pmax_kN"] = pmax_kN;
+    std::ofstream(dir / id / "experiment.json") << j.dump(2);
+  }
+  return dir;
 }
 
 // The verdict of a planted-effect test: a cause, that candidate alone, its interval holding the
@@ -163,6 +177,51 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   INFO(d.verdict.text);
   const ugm::CandidateConfirmation& cause = the_only_cause(d, "fragments split: next_sieve_share", "next_sieve_share", 0.4);
   CHECK(cause.fit.best.fragments == "split");
+}
+
+TEST_CASE("diagnose names a planted repeated fracture and nothing else, and its profile over the counts holds the planted count", "[diagnosis][simulation][screening]") {
+  // Particles that may fracture up to 5 times (the base: once), planted in both mini experiments
+  // loaded to 24 kN (their own 16 kN fracture too few particles twice: at 8 x 8 the screening named
+  // it, LM 12.5, and one linear step from the base said 1.85 +- 0.47). Every run's head speed is
+  // controlled to I = 2.75e-4, half the default: at the default, repeated fracture of 100 spheres
+  // cascades past the quasi-static limit on some seeds (I 0.00098-0.001001), and a failed run ends
+  // the candidate's judgement. The count is estimated by its profile (calib/count_profile.hpp).
+  // Measured when written (the study's row: FIXTURES at 24 kN, TARGET_INERTIAL_NUMBER=2.75e-4,
+  // FIT_ON=mini_crush PLANTED=max_fractures scripts/diagnosis_study.sh OUT 0 4, 2026-12-23): the base
+  // fit E 46.7, sigma_w 221 (45 and 200 made the data); max_fractures LM 27.6 (Holm 1.1e-6), the
+  // fragment rule 17.5 (Holm 1.8e-4) and not alarmed once the cause is taken; the profile's chi2 21.3
+  // at 1 and 5.62 at 2-5 alike (no particle of these runs fractures a third time, so 2-5 are one
+  // model here): max_fractures = 2 [2, 5]; held-out chi2 from 13.8 to 4.07 (gain 95 % [3.3, 16.1]).
+  // It replaced the screening test of a planted repeated fracture (test_candidate_screening.cpp),
+  // whose checks it carries.
+  const fs::path dir = ugm::test::scratch("diagnosis_repeated");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.weakening = "repeated";
+  truth.parameters.set("max_fractures", 5.0);
+  truth.run.target_inertial_number = 2.75e-4;
+  const auto [graded, spheres, fit, spec] = planted_case(dir, truth, fixtures_loaded_to(dir / "fixtures", 24.0));
+  CHECK(spec.run.target_inertial_number == 2.75e-4);
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  INFO(d.verdict.text);
+  const auto best = std::max_element(d.screening.scores.begin(), d.screening.scores.end(),
+                                     [](const ugm::CandidateScore& a, const ugm::CandidateScore& b) { return a.test.statistic < b.test.statistic; });
+  REQUIRE(best != d.screening.scores.end());
+  CHECK(best->candidate.parameter == "max_fractures");
+  CHECK(best->test.step > 0.0);  // the one step points towards more fractures per particle
+  CHECK(best->seeds_left_out.empty());  // every run quasi-static at this control
+  CHECK(d.screening.base_points == 5);  // the fit and two points per fitted parameter
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "weakening repeated: max_fractures", "max_fractures", 5.0);
+  CHECK(cause.fit.best.weakening == "repeated");
+  REQUIRE(cause.profile.has_value());
+  const ugm::CountProfile& profile = *cause.profile;
+  REQUIRE(profile.rows.size() == 5);  // the base count and every count of the search range above it
+  CHECK(profile.rows.front().count == 1);
+  CHECK(profile.rows.back().count == 5);
+  for (const ugm::CountProfile::Row& r : profile.rows) CHECK(r.failed.empty());
+  CHECK(profile.rows.front().chi2 - profile.rows[static_cast<std::size_t>(profile.best - 1)].chi2 > ugm::profile_chi2_95);  // the base count is ruled out
+  CHECK(cause.value == profile.best);
+  CHECK(cause.fit.best.value("max_fractures") == profile.best);
+  CHECK(d.not_judged.empty());
 }
 
 TEST_CASE("diagnose finds no misfit beyond the scatter in data the base model made", "[diagnosis][simulation]") {

@@ -153,4 +153,10 @@ TEST_CASE("a fit file's objective and record are read back as the fit wrote them
   CHECK_THROWS_WITH(ugm::objective_spec_from_json({{"bg", "yes"}}, "w"), Catch::Contains("w.bg: expected true or false"));
   // A hand-made parameter file has no record of a fit to diagnose.
   CHECK_THROWS_WITH(ugm::fit_record_from_file(ugm::test::fixtures / "fit_handmade.json"), Catch::Contains("field 'fitted' missing"));
+  // The head speed control's target: the default where a fit has none, a bad one named.
+  CHECK(ugm::target_inertial_number_of_fit({{"objective", 1.0}}, "fit.json") == ugm::default_target_inertial_number);
+  CHECK(ugm::target_inertial_number_of_fit({{"target_inertial_number", 2.75e-4}}, "fit.json") == 2.75e-4);
+  for (const nlohmann::json& bad : {nlohmann::json(0.0), nlohmann::json(0.002), nlohmann::json("fast")})
+    CHECK_THROWS_WITH(ugm::target_inertial_number_of_fit({{"target_inertial_number", bad}}, "fit.json"),
+                      Catch::Contains("fit.json: field 'target_inertial_number': expected an inertial number in (0, 0.001], got " + bad.dump()));
 }

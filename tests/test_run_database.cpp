@@ -129,6 +129,14 @@ TEST_CASE("a reused run is bit-identical to the simulated one", "[db][simulation
   ugm::RunOptions two_threads = mini_options(dir);
   two_threads.threads = 2;
   CHECK(ugm::simulate_recorded(db, mini, p, two_threads).reused);
+  // Another target of the head speed control is another run, and is read back with its target.
+  ugm::RunOptions slower = mini_options(dir);
+  slower.target_inertial_number = 3e-4;
+  const ugm::RecordedRun controlled = ugm::simulate_recorded(db, mini, p, slower);
+  CHECK_FALSE(controlled.reused);
+  CHECK(db.load_result(controlled.run_id).options.target_inertial_number == 3e-4);
+  CHECK(db.load_result(first.run_id).options.target_inertial_number == ugm::default_target_inertial_number);
+  CHECK(ugm::simulate_recorded(db, mini, p, slower).reused);
 }
 
 TEST_CASE("filters reach SQL only as bound values", "[db]") {

@@ -66,11 +66,13 @@ TEST_CASE("a simulation request decodes to the same test, and a tampered one is 
   ugm::RunOptions o;
   o.packing_seed = 5;
   o.speed_mm_per_s = 3.0;
+  o.target_inertial_number = 3e-4;
   const nlohmann::json j = ugm::from_message(ugm::to_message(ugm::simulation_request_json(graded, p, o)));
   const ugm::SimulationRequest r = ugm::simulation_request_from_json(j);
   CHECK(r.simulation_key == ugm::simulation_key(graded, p, o));
   CHECK(ugm::simulation_key(r.experiment, r.parameters, r.options) == ugm::simulation_key(graded, p, o));
   CHECK(r.options.speed_mm_per_s == 3.0);
+  CHECK(r.options.target_inertial_number == 3e-4);
   CHECK(r.experiment.repetitions.empty());  // the test definition travels, not the measurements
 
   nlohmann::json moved = j;

@@ -116,6 +116,36 @@ TEST_CASE("the mini specimen is prepared to its target porosity and loads to Pma
   CHECK(r.compression.curve.back().force_N < 0.01 * 8e3 + 1e-9);
 }
 
+TEST_CASE("a lower target inertial number keeps the run below it, and is part of a run's key only where it differs from the default", "[simulation]") {
+  ugm::RunOptions options;
+  options.cache_dir = fresh_cache("mini_target");
+  const ugm::RunResult controlled = run_mini({}, options);
+  ugm::RunOptions slower = options;
+  slower.target_inertial_number = 0.5 * ugm::default_target_inertial_number;
+  const ugm::RunResult slow = run_mini({}, slower);
+  // The control overshoots by up to ~1.5x (core/loading_protocol.hpp): below the default's own largest.
+  CHECK(slow.compression.max_inertial_number < 1.6 * slower.target_inertial_number);
+  CHECK(slow.compression.max_inertial_number < 0.7 * controlled.compression.max_inertial_number);
+  CHECK(slow.compression.steps > 1.5 * controlled.compression.steps);
+  CHECK(slow.summary_json()["target_inertial_number"] == slower.target_inertial_number);
+  CHECK(std::abs(slow.compression.peak_force_N / controlled.compression.peak_force_N - 1.0) < 0.1);
+
+  const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
+  ugm::RunOptions stated = options;
+  stated.target_inertial_number = ugm::default_target_inertial_number;
+  CHECK(ugm::simulation_key(mini, {}, stated) == ugm::simulation_key(mini, {}, options));
+  CHECK(ugm::simulation_key(mini, {}, slower) != ugm::simulation_key(mini, {}, options));
+  ugm::RunOptions fixed = options, fixed_slower = slower;
+  fixed.speed_mm_per_s = fixed_slower.speed_mm_per_s = 5.0;  // a fixed speed has no target
+  CHECK(ugm::simulation_key(mini, {}, fixed) == ugm::simulation_key(mini, {}, fixed_slower));
+
+  for (double bad : {0.0, -1e-4, 9e-4, static_cast<double>(NAN)}) {
+    ugm::RunOptions refused = options;
+    refused.target_inertial_number = bad;
+    CHECK_THROWS_WITH(refused.validate(), Catch::Contains("--target-inertial-number") && Catch::Contains("(0, 0.0008]"));
+  }
+}
+
 TEST_CASE("halving the time step changes a breakage-free curve by less than 1 % up to its first slip",
           "[simulation][convergence]") {
   ugm::ModelParameters unbreakable;
