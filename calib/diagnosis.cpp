@@ -329,6 +329,14 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     conf.candidate = c;
     const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter);
     const double base_value = fit.parameters.value(c.parameter);
+    // A failed run (not quasi-static) stops this candidate's judgement: it is reported, never a cause.
+    auto not_judged = [&](const std::string& why) {
+      say("  " + c.label() + ": not judged: " + why);
+      CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
+      s.failure = why;
+      summaries.push_back(s);
+      out.not_judged.push_back(c.label() + ": " + why);
+    };
     // The extended fit must not see the held-out experiments, so everything it starts from comes from
     // the calibration set's rows alone: one Gauss-Newton step of the base parameters and the
     // candidate's together from the screening's derivatives (no new run), r + [J s] delta = 0 in least
@@ -397,11 +405,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         conf.profile = profile_count(*calibration_objective, with_candidate_variant(fit.parameters, c), c.parameter,
                                      static_cast<int>(d->search_upper), fit.fitted, out.screening.base_directions(calibration_row_set, Eigen::all), landed);
       } catch (const std::runtime_error& failed) {
-        say("  " + c.label() + ": not judged: " + failed.what());
-        CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
-        s.failure = failed.what();
-        summaries.push_back(s);
-        out.not_judged.push_back(c.label() + ": " + failed.what());
+        not_judged(failed.what());
         continue;
       }
       for (const CountProfile::Row& r : conf.profile->rows)
@@ -487,11 +491,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         }
       }
     } catch (const std::runtime_error& failed) {
-      say("  " + c.label() + ": not judged: " + failed.what());
-      CauseSummary s{c.label(), c.parameter, base_value, d->search_lower, d->search_upper};
-      s.failure = failed.what();
-      summaries.push_back(s);
-      out.not_judged.push_back(c.label() + ": " + failed.what());
+      not_judged(failed.what());
       continue;
     }
     conf.gain_low = conf.chi2_gain - std::sqrt(half_width_squared), conf.gain_high = conf.chi2_gain + std::sqrt(half_width_squared);

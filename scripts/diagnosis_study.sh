@@ -16,7 +16,8 @@
 #        FIXTURES (the folder holding mini_graded and mini_crush, default tests/experiments: another
 #        design, a heavier load say, in copies of them); REPETITIONS (the synthetic repetitions, 4);
 #        TARGET_INERTIAL_NUMBER (the head speed control's target for every run, synth's and the fit's;
-#        diagnose takes the fit's; default the program's).
+#        diagnose takes the fit's; default the program's); PMAX_KN (both fixtures loaded to this Pmax
+#        instead of their own, in copies under OUT_DIR/work/fixtures).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ugm=${UGMCALIB:-build/apps/ugmcalib}
@@ -32,6 +33,15 @@ case $fit_on in mini_graded) held_out=mini_crush ;; mini_crush) held_out=mini_gr
 [[ $nulls =~ ^[0-9]+$ && $k =~ ^[0-9]+$ && $k -ge 2 ]] || { echo "$0: NULLS and K: whole numbers, K >= 2" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
 mkdir -p "$out/work"
+if [ -n "${PMAX_KN:-}" ]; then
+  [[ $PMAX_KN =~ ^[0-9]+(\.[0-9]+)?$ ]] || { echo "$0: PMAX_KN: a load in kN, not '$PMAX_KN'" >&2; exit 2; }
+  for e in mini_graded mini_crush; do
+    mkdir -p "$out/work/fixtures/$e"
+    sed -E 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$PMAX_KN"'/' "$fixtures/$e/experiment.json" > "$out/work/fixtures/$e/experiment.json"
+    [ "$(grep -c "\"pmax_kN\": $PMAX_KN" "$out/work/fixtures/$e/experiment.json")" = 1 ] || { echo "$0: PMAX_KN: no one pmax_kN in $fixtures/$e/experiment.json" >&2; exit 2; }
+  done
+  fixtures="$out/work/fixtures"
+fi
 cache="$out/work/cache"
 table="$out/diagnosis-study.md"
 rows=()
@@ -73,6 +83,7 @@ planted compliance_error 0 --instrument miscalibrated --compliance-error-mm-per-
 planted compliance_error_large 0 --instrument miscalibrated --compliance-error-mm-per-kN 0.08
 planted max_fractures 0 --weakening repeated --max-fractures 5
 planted beta 0 --weakening size-dependent --beta -2
+planted beta_positive 0 --weakening size-dependent --beta 2
 planted alpha 0 --failure size-exponent --alpha 6
 planted next_sieve_share 0 --fragments split --next-sieve-share 0.4
 planted mu_wall 0 --mu-wall 0.3

@@ -299,10 +299,15 @@ TEST_CASE("with several calibration experiments and none held out, diagnose leav
   PlantedCase c = planted_case(dir, truth);
   c.fit = base_fit(dir, {c.spheres, c.graded}, c.spec.run);
   c.spec.refit_max_evals = 0;
+  // The offset alone is screened (an instrument candidate costs no run): what this test is about is
+  // the leaving out; the screening over every candidate is the other tests'. (With every candidate
+  // it took 103 s of the suite.)
+  c.spec.candidates = {"seating_offset_mm"};
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", c.fit, {c.spheres, c.graded}, c.spec);
   INFO(d.verdict.text);
   CHECK(d.calibration == std::vector<std::string>{"mini_crush", "mini_graded"});
   CHECK(d.held_out.empty());
+  CHECK(d.screening.scores.size() == 1);
   REQUIRE_FALSE(d.confirmations.empty());
   const ugm::CandidateConfirmation& named = d.confirmations.front();
   CHECK(named.candidate.parameter == "seating_offset_mm");
