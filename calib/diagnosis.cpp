@@ -1,7 +1,5 @@
 #include "calib/diagnosis.hpp"
 
-#include <gsl/gsl_cdf.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -316,7 +314,6 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   // 3. Each named candidate refitted on the calibration set and judged on the held-out experiments.
   std::vector<Experiment> calibration(experiments.begin(), experiments.begin() + static_cast<std::ptrdiff_t>(n_calibration));
   std::vector<CauseSummary> summaries;
-  const double z95 = gsl_cdf_ugaussian_Pinv(0.975);
   int refits = 0;
   std::optional<JointObjective> calibration_objective;  // the calibration set alone: a count's profile must not see the held-out data
   while (!queue.empty() && refits < diagnosis_max_refits) {
