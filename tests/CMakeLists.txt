@@ -211,6 +211,17 @@ add_test(NAME validate.repeat_simulates_nothing
 add_test(NAME cli.validate_warns_of_another_preparation
   COMMAND ${expect} 1 "warning: .*fit_handmade.json was fitted on specimens prepared as .*\"layers\":1.*validating on .*\"layers\":4"
           ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${handmade} --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
+# A fit whose runs were controlled to another target inertial number: validate simulates so, says
+# so, and warns when told another; a target that is no inertial number is refused by name.
+add_test(NAME cli.validate_takes_the_fits_head_speed_control
+  COMMAND ${expect} 1 "note: .*fit_slow_head.json was fitted with the head speed controlled to I = 0.000275; simulating so"
+          ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_slow_head.json --experiment ${handmade} --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
+add_test(NAME cli.validate_warns_of_another_head_speed_control
+  COMMAND ${expect} 1 "warning: .*fit_slow_head.json was fitted with the head speed controlled to I = 0.000275; simulating at --target-inertial-number 0.0004"
+          ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_slow_head.json --experiment ${handmade} --target-inertial-number 0.0004 --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
+add_test(NAME cli.validate_rejects_a_bad_head_speed_target
+  COMMAND ${expect} 1 "fit_bad_target.json: field 'target_inertial_number': expected an inertial number in \\(0, 0.001\\], got \"fast\""
+          ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_bad_target.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
 # `diagnose` refuses bad input before anything runs, naming it, and prints its plan of runs first.
 set(record ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade_record.json)
 add_test(NAME cli.diagnose_rejects_unknown_candidate
