@@ -6,7 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/number_text.hpp"
 #include "io/model_parameters_json.hpp"
+#include "io/simulation.hpp"
 
 namespace ugm {
 
@@ -78,8 +80,9 @@ ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::
 double target_inertial_number_of_fit(const nlohmann::json& fit, const std::filesystem::path& file) {
   if (!fit.is_object() || !fit.contains("target_inertial_number")) return default_target_inertial_number;
   const nlohmann::json& t = fit["target_inertial_number"];
-  if (!t.is_number() || !(t.get<double>() > 0.0) || t.get<double>() > 1e-3)
-    throw std::invalid_argument(file.string() + ": field 'target_inertial_number': expected an inertial number in (0, 0.001], got " + t.dump());
+  if (!t.is_number() || !(t.get<double>() > 0.0) || t.get<double>() > max_target_inertial_number)
+    throw std::invalid_argument(file.string() + ": field 'target_inertial_number': expected an inertial number in (0, " + number_text(max_target_inertial_number) +
+                                "], got " + t.dump());
   return t.get<double>();
 }
 

@@ -32,7 +32,8 @@ struct ParameterUncertainty {
 ParameterUncertainty parameter_uncertainty_from_fit_file(const std::filesystem::path& file);
 
 // A fit file's `target_inertial_number` (the default where it has none); throws naming the file
-// and the field on a value that is no inertial number in (0, 0.001].
+// and the field on a value that is no inertial number in (0, max_target_inertial_number], the
+// range a run takes.
 double target_inertial_number_of_fit(const nlohmann::json& fit, const std::filesystem::path& file);
 
 // Everything a diagnosis takes from a fit file: the model at the fit, what was fitted and its

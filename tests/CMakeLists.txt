@@ -220,7 +220,7 @@ add_test(NAME cli.validate_warns_of_another_head_speed_control
   COMMAND ${expect} 1 "warning: .*fit_slow_head.json was fitted with the head speed controlled to I = 0.000275; simulating at --target-inertial-number 0.0004"
           ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_slow_head.json --experiment ${handmade} --target-inertial-number 0.0004 --out /proc/ugmcalib-no-out --db ${CMAKE_CURRENT_BINARY_DIR}/validate_prep.sqlite)
 add_test(NAME cli.validate_rejects_a_bad_head_speed_target
-  COMMAND ${expect} 1 "fit_bad_target.json: field 'target_inertial_number': expected an inertial number in \\(0, 0.001\\], got \"fast\""
+  COMMAND ${expect} 1 "fit_bad_target.json: field 'target_inertial_number': expected an inertial number in \\(0, 0.0008\\], got \"fast\""
           ${cli} validate --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_bad_target.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/validate_bad.sqlite)
 # `diagnose` refuses bad input before anything runs, naming it, and prints its plan of runs first.
 set(record ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade_record.json)

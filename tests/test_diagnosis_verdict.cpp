@@ -156,7 +156,7 @@ TEST_CASE("a fit file's objective and record are read back as the fit wrote them
   // The head speed control's target: the default where a fit has none, a bad one named.
   CHECK(ugm::target_inertial_number_of_fit({{"objective", 1.0}}, "fit.json") == ugm::default_target_inertial_number);
   CHECK(ugm::target_inertial_number_of_fit({{"target_inertial_number", 2.75e-4}}, "fit.json") == 2.75e-4);
-  for (const nlohmann::json& bad : {nlohmann::json(0.0), nlohmann::json(0.002), nlohmann::json("fast")})
+  for (const nlohmann::json& bad : {nlohmann::json(0.0), nlohmann::json(0.0009), nlohmann::json("fast")})
     CHECK_THROWS_WITH(ugm::target_inertial_number_of_fit({{"target_inertial_number", bad}}, "fit.json"),
-                      Catch::Contains("fit.json: field 'target_inertial_number': expected an inertial number in (0, 0.001], got " + bad.dump()));
+                      Catch::Contains("fit.json: field 'target_inertial_number': expected an inertial number in (0, 0.0008], got " + bad.dump()));
 }
