@@ -109,8 +109,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "uncertainty carried by the screening's central differences in the fitted parameters (J C J^T). All the tests of this diagnosis form one family (the signature groups of every experiment "
         "and each candidate's score); Holm's step-down keeps the chance of any alarm on data the model could have made at "
      << diagnosis_false_alarm_rate << ". A candidate is named when its score raises an alarm, is refitted with the base parameters on "
-        "the calibration set and is a cause only if it then predicts the held-out experiments (and, with several calibration experiments, each of them left out "
-        "of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). calib/README.md gives the design and its references.\n\n";
+        "the calibration set and is a cause only if it then predicts the held-out experiments (or, with several calibration experiments and none held out, each of them "
+        "left out of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). calib/README.md gives the design and its references.\n\n";
   md << "## Signatures at the fit\n\n| experiment | group | statistic | dof | p | p (Holm, family) |\n|---|---|---|---|---|---|\n";
   std::size_t member = 0;
   for (const MisfitSignature& s : d.signatures)

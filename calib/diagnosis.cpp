@@ -100,6 +100,18 @@ std::string DiagnosisPlan::text() const {
 
 namespace {
 
+// Whether the confirmation leaves each calibration experiment out in turn: with several of them and
+// nothing held out, the only way left to judge a candidate on data its fit did not see. Where
+// experiments are held out they are the judge, and the calibration set is not left out as well
+// (until 2026-12-24 it was): a parameter that only the calibration experiments together identify
+// cannot be predicted from one of them. A size exponent fitted on 14 mm and 8 mm equal spheres
+// jointly came out at 5.56 for the 5.5 planted, but fitted on either size alone it is a second
+// strength scale, and its predictions of the other size made the leave-one-out chi2 worse (48.8 to
+// 104.4), where it is a cause; and it cost two refits per calibration experiment.
+bool leaves_calibration_out(int calibration_experiments, int experiments) {
+  return calibration_experiments >= 2 && experiments == calibration_experiments;
+}
+
 // Every parameter point the signatures and the screening evaluate, each once: known before anything
 // runs, so that their runs go through one queue (run_pool.hpp) and the plan can count them.
 std::vector<ModelParameters> diagnosis_points(const FitRecord& fit, const DiagnosisSpec& spec) {
@@ -182,8 +194,9 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
       if (const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter))
         profiled_counts = std::max(profiled_counts, static_cast<int>(d->search_upper - fit.parameters.value(c.parameter)));
   plan.extended_fit_runs_at_most += profiled_counts * K * calibration_experiments;
-  // Leaving each calibration experiment out: two refits on the others and two predictions of it.
-  if (calibration_experiments >= 2)
+  // Leaving each calibration experiment out (only with nothing held out): two refits on the others
+  // and two predictions of it.
+  if (leaves_calibration_out(calibration_experiments, static_cast<int>(experiments.size())))
     plan.extended_fit_runs_at_most += calibration_experiments * (2 * per_experiment * (calibration_experiments - 1) + 2 * K);
   return plan;
 }
@@ -456,10 +469,10 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         conf.chi2_gain += h.chi2_gain;
         half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
       }
-      // Leave one out within the calibration set (a fit on several experiments): each of its
-      // experiments is predicted by the base and the extended model both refitted on the others, each
-      // from one Gauss-Newton step on the others' rows, so that neither side has seen it.
-      if (n_calibration >= 2) {
+      // Leave one out within the calibration set (a fit on several experiments, nothing held out):
+      // each of its experiments is predicted by the base and the extended model both refitted on the
+      // others, each from one Gauss-Newton step on the others' rows, so that neither side has seen it.
+      if (leaves_calibration_out(static_cast<int>(n_calibration), static_cast<int>(experiments.size()))) {
         for (std::size_t left = 0; left < n_calibration; ++left) {
           std::vector<Experiment> others;
           std::vector<std::string> other_ids;

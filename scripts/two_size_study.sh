@@ -4,8 +4,8 @@
 # (alpha) or of the weakening (beta) reads as a change of sigma_w or cw, which the base fit takes
 # (results/diagnosis-power-study.md). Two sizes far enough apart, both in the calibration set, keep
 # it apart: `diagnose` then leaves each out in turn (the base and the extended model refitted on the
-# other) to judge it. Both are tests/experiments/mini_crush (10 mm spheres) and a copy with spheres
-# of SMALL_MM, loaded to PMAX_KN; `synth` makes both with the model options given, the base model
+# other) to judge it. Both are copies of tests/experiments/mini_crush, one with equal spheres of
+# LARGE_MM (mini_crush's own 10 mm by default), one with spheres of SMALL_MM, loaded to PMAX_KN; `synth` makes both with the model options given, the base model
 # is fitted to both (E and sigma_w, BOBYQA, 12 evaluations), and `diagnose` runs over both.
 # Nothing tells `diagnose` what was planted.
 #
@@ -13,7 +13,11 @@
 #        e.g. scripts/two_size_study.sh OUT 4 --failure size-exponent --alpha 6
 #        writes OUT_DIR/{fit.txt,diagnose.txt} and the fit and diagnosis files; prints the verdict.
 #        Cost at the defaults (K = 4, 4 repetitions): about 580 runs, 8 minutes on 2 cores.
-# environment: UGMCALIB (default build/apps/ugmcalib); SMALL_MM (7); PMAX_KN (24);
+# environment: UGMCALIB (default build/apps/ugmcalib); LARGE_MM (10); SMALL_MM (7); LARGE_MASS_G and
+#        SMALL_MASS_G (mini_crush's 139); HELD_OUT (empty; 'graded': tests/experiments/mini_graded at
+#        PMAX_KN; or a load in kN: the large spheres' experiment loaded to it, id mini_large_held),
+#        synthesised the same way and held out of the fit, so that it judges the candidates instead
+#        of leaving each size out in turn; PMAX_KN (24);
 #        TARGET_INERTIAL_NUMBER (2.75e-4); REPETITIONS (4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,30 +27,52 @@ out=$1
 shift
 k=4
 if [ $# -ge 1 ] && [[ $1 =~ ^[0-9]+$ ]]; then k=$1; shift; fi
-small=${SMALL_MM:-7} pmax=${PMAX_KN:-24} target=${TARGET_INERTIAL_NUMBER:-2.75e-4} repetitions=${REPETITIONS:-4}
+large=${LARGE_MM:-10} small=${SMALL_MM:-7} large_mass=${LARGE_MASS_G:-139} small_mass=${SMALL_MASS_G:-139} pmax=${PMAX_KN:-24} target=${TARGET_INERTIAL_NUMBER:-2.75e-4} repetitions=${REPETITIONS:-4}
 number='^[0-9]+(\.[0-9]+)?([eE]-?[0-9]+)?$'
-for v in "$small" "$pmax" "$target"; do [[ $v =~ $number ]] || { echo "$0: SMALL_MM, PMAX_KN, TARGET_INERTIAL_NUMBER: numbers, not '$v'" >&2; exit 2; }; done
+for v in "$large" "$small" "$large_mass" "$small_mass" "$pmax" "$target"; do [[ $v =~ $number ]] || { echo "$0: LARGE_MM, SMALL_MM, LARGE_MASS_G, SMALL_MASS_G, PMAX_KN, TARGET_INERTIAL_NUMBER: numbers, not '$v'" >&2; exit 2; }; done
 [[ $k -ge 2 && $repetitions =~ ^[0-9]+$ && $repetitions -ge 2 ]] || { echo "$0: K and REPETITIONS: whole numbers >= 2" >&2; exit 2; }
 [ -x "$ugm" ] || { echo "$ugm: not built (cmake --build build)" >&2; exit 2; }
 mkdir -p "$out/fixtures/mini_crush" "$out/fixtures/mini_small"
 source=tests/experiments/mini_crush/experiment.json
-sed -E 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$pmax"'/' "$source" > "$out/fixtures/mini_crush/experiment.json"
+sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$pmax"'/' -e 's/"diameter_mm": *[0-9.]+/"diameter_mm": '"$large"'/' \
+  -e 's/"mass_g": *[0-9.]+/"mass_g": '"$large_mass"'/' "$source" > "$out/fixtures/mini_crush/experiment.json"
+grep -q "\"diameter_mm\": $large" "$out/fixtures/mini_crush/experiment.json" ||
+  { echo "$0: could not make the $large mm copy of $source" >&2; exit 2; }
 sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$pmax"'/' -e 's/"diameter_mm": *[0-9.]+/"diameter_mm": '"$small"'/' \
-  -e 's/"id": *"mini_crush"/"id": "mini_small"/' -e 's/"description": *"[^"]*"/"description": "study fixture: mini_crush with equal spheres of '"$small"' mm"/' \
+  -e 's/"mass_g": *[0-9.]+/"mass_g": '"$small_mass"'/' -e 's/"id": *"mini_crush"/"id": "mini_small"/' -e 's/"description": *"[^"]*"/"description": "study fixture: mini_crush with equal spheres of '"$small"' mm"/' \
   "$source" > "$out/fixtures/mini_small/experiment.json"
 grep -q "\"diameter_mm\": $small" "$out/fixtures/mini_small/experiment.json" && grep -q '"id": "mini_small"' "$out/fixtures/mini_small/experiment.json" ||
   { echo "$0: could not make the $small mm copy of $source" >&2; exit 2; }
+held=
+if [ -n "${HELD_OUT:-}" ]; then
+  if [ "$HELD_OUT" = graded ]; then
+    held=mini_graded
+    mkdir -p "$out/fixtures/$held"
+    sed -E 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$pmax"'/' tests/experiments/mini_graded/experiment.json > "$out/fixtures/$held/experiment.json"
+  elif [[ $HELD_OUT =~ $number ]]; then
+    held=mini_large_held
+    mkdir -p "$out/fixtures/$held"
+    sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$HELD_OUT"'/' -e 's/"id": *"mini_crush"/"id": "'"$held"'"/' \
+      "$out/fixtures/mini_crush/experiment.json" > "$out/fixtures/$held/experiment.json"
+  else
+    echo "$0: HELD_OUT: empty, 'graded' or a load in kN, not '$HELD_OUT'" >&2; exit 2
+  fi
+fi
 cache="$out/cache"
 speed=(--target-inertial-number "$target")
 start=$SECONDS
-for e in mini_crush mini_small; do
+for e in mini_crush mini_small $held; do
+  # The held-out specimens are other ones (packing seeds 111-, strength seeds 211-): the large
+  # spheres' copy loaded further must not be the calibration specimens again.
+  first=101
+  [ "$e" = "$held" ] && first=111
   "$ugm" synth --experiment "$out/fixtures/$e" --out "$out/$e" --repetitions "$repetitions" \
-    --packing-seeds $(seq 101 $((100 + repetitions))) --strength-seeds $(seq 201 $((200 + repetitions))) \
-    --noise-seed 1 --sigma-w-MPa 200 --cache "$cache" --quiet "${speed[@]}" "$@" > /dev/null
+    --packing-seeds $(seq $first $((first - 1 + repetitions))) --strength-seeds $(seq $((first + 100)) $((first + 99 + repetitions))) \
+    --noise-seed $((first - 100)) --sigma-w-MPa 200 --cache "$cache" --quiet "${speed[@]}" "$@" > /dev/null
 done
 "$ugm" fit --experiment "$out/mini_crush" --experiment "$out/mini_small" --fit E_GPa,sigma_w_MPa --start sigma_w_MPa=200 --algorithm bobyqa \
   --seeds "$k" --max-evals 12 --cache "$cache" --db "$out/runs.sqlite" --out "$out" --quiet "${speed[@]}" > "$out/fit.txt"
 "$ugm" diagnose --params "$out/fit_mini_crush_and_mini_small.json" --experiment "$out/mini_crush" --experiment "$out/mini_small" \
-  --refit-max-evals 10 --cache "$cache" --db "$out/runs.sqlite" --out "$out" --quiet > "$out/diagnose.txt"
+  ${held:+--experiment "$out/$held"} --refit-max-evals 10 --cache "$cache" --db "$out/runs.sqlite" --out "$out" --quiet > "$out/diagnose.txt"
 echo "planted: ${*:-(base model)}; $((SECONDS - start)) s"
 grep "^verdict" "$out/diagnose.txt"
