@@ -3,8 +3,8 @@
 # size (or on 5.6-16 mm whose fractures are mostly of the large ones) a size exponent of strength
 # (alpha) or of the weakening (beta) reads as a change of sigma_w or cw, which the base fit takes
 # (results/diagnosis-power-study.md). Two sizes far enough apart, both in the calibration set, keep
-# it apart: `diagnose` then leaves each out in turn (the base and the extended model refitted on the
-# other) to judge it. Both are copies of tests/experiments/mini_crush, one with equal spheres of
+# it apart: `diagnose` then judges it on the held-out experiment (HELD_OUT) or, with none, leaves each
+# size out in turn (the base and the extended model refitted on the other). Both are copies of tests/experiments/mini_crush, one with equal spheres of
 # LARGE_MM (mini_crush's own 10 mm by default), one with spheres of SMALL_MM, loaded to PMAX_KN; `synth` makes both with the model options given, the base model
 # is fitted to both (E and sigma_w, BOBYQA, 12 evaluations), and `diagnose` runs over both.
 # Nothing tells `diagnose` what was planted.
@@ -12,10 +12,13 @@
 # usage: scripts/two_size_study.sh OUT_DIR [K] [synth model options of what is planted ...]
 #        e.g. scripts/two_size_study.sh OUT 4 --failure size-exponent --alpha 6
 #        writes OUT_DIR/{fit.txt,diagnose.txt} and the fit and diagnosis files; prints the verdict.
-#        Cost at the defaults (K = 4, 4 repetitions): about 580 runs, 8 minutes on 2 cores.
+#        Cost at the defaults (K = 4, 4 repetitions): about 580 runs, 8 minutes on 2 cores (ugmcalib
+#        e20f7c8); LARGE_MM=14 LARGE_MASS_G=250 SMALL_MM=8 with a held-out experiment: about 400 runs,
+#        1.6 minutes (733a5cb).
 # environment: UGMCALIB (default build/apps/ugmcalib); LARGE_MM (10); SMALL_MM (7); LARGE_MASS_G and
 #        SMALL_MASS_G (mini_crush's 139); HELD_OUT (empty; 'graded': tests/experiments/mini_graded at
-#        PMAX_KN; or a load in kN: the large spheres' experiment loaded to it, id mini_large_held),
+#        PMAX_KN; 'large:KN' or 'small:KN': that size's experiment loaded to KN, id mini_large_held or
+#        mini_small_held),
 #        synthesised the same way and held out of the fit, so that it judges the candidates instead
 #        of leaving each size out in turn; PMAX_KN (24);
 #        TARGET_INERTIAL_NUMBER (2.75e-4); REPETITIONS (4).
@@ -49,13 +52,17 @@ if [ -n "${HELD_OUT:-}" ]; then
     held=mini_graded
     mkdir -p "$out/fixtures/$held"
     sed -E 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$pmax"'/' tests/experiments/mini_graded/experiment.json > "$out/fixtures/$held/experiment.json"
-  elif [[ $HELD_OUT =~ $number ]]; then
-    held=mini_large_held
+  elif [[ $HELD_OUT =~ ^(large|small):([0-9]+(\.[0-9]+)?)$ ]]; then
+    size=${BASH_REMATCH[1]} load=${BASH_REMATCH[2]}
+    held=mini_${size}_held
+    from=mini_crush
+    [ "$size" = small ] && from=mini_small
     mkdir -p "$out/fixtures/$held"
-    sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$HELD_OUT"'/' -e 's/"id": *"mini_crush"/"id": "'"$held"'"/' \
-      "$out/fixtures/mini_crush/experiment.json" > "$out/fixtures/$held/experiment.json"
+    sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$load"'/' -e 's/"id": *"'"$from"'"/"id": "'"$held"'"/' \
+      "$out/fixtures/$from/experiment.json" > "$out/fixtures/$held/experiment.json"
+    grep -q '"id": "'"$held"'"' "$out/fixtures/$held/experiment.json" || { echo "$0: could not make $held" >&2; exit 2; }
   else
-    echo "$0: HELD_OUT: empty, 'graded' or a load in kN, not '$HELD_OUT'" >&2; exit 2
+    echo "$0: HELD_OUT: empty, 'graded', 'large:KN' or 'small:KN', not '$HELD_OUT'" >&2; exit 2
   fi
 fi
 cache="$out/cache"
