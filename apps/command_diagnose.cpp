@@ -200,9 +200,11 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "analyses (a fragment rule shows nowhere else); the held-out misfit is the signature's chi2 summed over its groups, without "
         "parameter uncertainty on either side.\n"
      << "- An instrument candidate is searched with the base parameters, the record read again at each point (no run of its own); a "
-        "whole-number candidate (max_fractures) is held at the Gauss-Newton step's rounding, its interval widened to whole numbers.\n"
-     << "- With several calibration experiments each is also left out in turn: the base and the extended model are both refitted on "
-        "the others (each from one Gauss-Newton step on their rows) and predict it; those comparisons count with the held-out ones.\n"
+        "whole-number candidate (max_fractures) is estimated by its profile over the counts (the base parameters stepped at each "
+        "count on the calibration set; the interval: every count within the 95 % likelihood-ratio threshold of the best).\n"
+     << "- With several calibration experiments and none held out, each is left out in turn: the base and the extended model are "
+        "both refitted on the others (each from one Gauss-Newton step on their rows) and predict it. Where experiments are held out, "
+        "they alone judge: a parameter that only the calibration experiments together identify cannot be predicted from one of them.\n"
      << "- A dataset's provenance is never read.\n";
   return md.str();
 }

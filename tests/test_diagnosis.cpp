@@ -286,25 +286,23 @@ TEST_CASE("diagnose names a planted compliance error on 8 repetitions and nothin
   CHECK_THROWS_WITH(ugm::run_fit(dir / "runs.sqlite", spheres, refused), Catch::Contains("ugmcalib diagnose is to fit it"));
 }
 
-TEST_CASE("diagnose names a planted size exponent of strength fitted on two sizes and nothing else, holds its value and predicts a held-out load better", "[diagnosis][simulation][size]") {
-  // A size effect needs specimens of sizes far apart: on 100 spheres of one size (or of 5.6-16 mm)
-  // a size exponent of strength is a change of sigma_w, which the base fit takes (95 % absorbed,
-  // results/diagnosis-power-study.md). So the calibration set is two equal-sphere copies of
-  // mini_crush, 67 spheres of 14 mm (250 g) and 196 of 8 mm, both loaded to 24 kN and fitted
-  // jointly; the held-out experiment is the 8 mm spheres loaded to 32 kN, other specimens (packing
-  // seeds 111-118). alpha = 5.5 is planted in all three (3: the base), 8 repetitions, K = 8, every
-  // run at I = 2.75e-4.
-  // Measured when written (the test's base fit matched the study row's to every digit; the row,
-  // HELD_OUT=small:32 REPETITIONS=8 LARGE_MM=14
-  // LARGE_MASS_G=250 SMALL_MM=8 scripts/two_size_study.sh OUT 8 --failure size-exponent --alpha 5.5,
-  // 2026-12-24): the base fit E 39.3, sigma_w 311 MPa (200 made the data), Bg 10.8 % for 16.9 % on
-  // the 14 mm spheres and 5.4 % for 2.8 % on the 8 mm ones; alpha LM 44.9 (Holm 2.7e-10), beta and
-  // mu_wall alarmed too and not named once alpha is taken; alpha = 5.40 [4.47, 6]; the held-out chi2
-  // from 30.1 to 3.62 (gain 95 % [1.7, 51.2]). On 4 x 4 the same design names alpha alone (LM 12.3)
-  // and refits it to 5.56, but the held-out gain's interval holds zero; with nothing held out the
-  // leave-one-out cannot judge it at all (a size exponent fitted on one size is a second strength
-  // scale: the left-out size's chi2 went from 48.8 to 104).
-  const fs::path dir = ugm::test::scratch("diagnosis_size_exponent");
+namespace {
+
+// The design of the size-effect tests: on 100 spheres of one size (or of 5.6-16 mm) a size effect
+// reads as a change of sigma_w or cw, which the base fit takes (alpha 95 % absorbed,
+// results/diagnosis-power-study.md). So the calibration set is two equal-sphere copies of
+// mini_crush, 67 spheres of 14 mm (250 g, about twice as tall) and 196 of 8 mm, both loaded to
+// 24 kN and fitted jointly (E and sigma_w, K = 8); the held-out experiment is the 8 mm spheres
+// loaded to 32 kN, other specimens (packing seeds 111-118, strength seeds 211-218, noise seed 11).
+// `truth` (the planted candidate set by the caller) makes all three: 8 repetitions, sigma_w 200
+// MPa, every run at I = 2.75e-4. The study's rows: HELD_OUT=small:32 REPETITIONS=8 LARGE_MM=14
+// LARGE_MASS_G=250 SMALL_MM=8 scripts/two_size_study.sh OUT 8 <planted>.
+struct TwoSizeCase {
+  ugm::Experiment large, small, held;
+  ugm::FitRecord fit;
+  ugm::DiagnosisSpec spec;
+};
+TwoSizeCase two_size_case(const fs::path& dir, ugm::SynthSpec truth) {
   const auto copy = [&](const std::string& id, double diameter_mm, double mass_g, double pmax_kN) {
     std::ifstream in(ugm::test::fixtures / "mini_crush" / "experiment.json");
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
@@ -316,41 +314,86 @@ TEST_CASE("diagnose names a planted size exponent of strength fitted on two size
     std::ofstream(dir / "fixtures" / id / "experiment.json") << j.dump(2);
     return ugm::load_experiment((dir / "fixtures" / id).string());
   };
-  ugm::SynthSpec truth = ugm::default_synth_spec(8);
-  truth.parameters.failure = "size-exponent";
-  truth.parameters.set("alpha", 5.5);
   truth.parameters.set("sigma_w_MPa", 200.0);
   truth.run.cache_dir = shared_cache();
   truth.run.target_inertial_number = 2.75e-4;
   ugm::synthesise(copy("spheres_14mm", 14.0, 250.0, 24.0), truth, dir / "spheres_14mm");
   ugm::synthesise(copy("spheres_8mm", 8.0, 139.0, 24.0), truth, dir / "spheres_8mm");
   ugm::SynthSpec other_specimens = truth;
-  for (std::size_t k = 0; k < 8; ++k) other_specimens.packing_seeds[k] = 111 + k, other_specimens.strength_seeds[k] = 211 + k;
+  for (std::size_t k = 0; k < other_specimens.packing_seeds.size(); ++k)
+    other_specimens.packing_seeds[k] = 111 + k, other_specimens.strength_seeds[k] = 211 + k;
   other_specimens.lab.noise_seed = 11;
   ugm::synthesise(copy("spheres_8mm_32kN", 8.0, 139.0, 32.0), other_specimens, dir / "spheres_8mm_32kN");
-  const ugm::Experiment large = ugm::load_experiment((dir / "spheres_14mm").string());
-  const ugm::Experiment small = ugm::load_experiment((dir / "spheres_8mm").string());
-  const ugm::Experiment held = ugm::load_experiment((dir / "spheres_8mm_32kN").string());
-
+  TwoSizeCase c{ugm::load_experiment((dir / "spheres_14mm").string()), ugm::load_experiment((dir / "spheres_8mm").string()),
+                ugm::load_experiment((dir / "spheres_8mm_32kN").string()), {}, {}};
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
   run.target_inertial_number = truth.run.target_inertial_number;
-  const ugm::FitRecord fit = base_fit(dir, {large, small}, run, 8);
-  CHECK(fit.parameters.value("sigma_w_MPa") > 250.0);  // one strength for both sizes: the small spheres' pull it up
-  ugm::DiagnosisSpec spec;
-  spec.run = run;
-  spec.refit_max_evals = 10;
-  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {large, small, held}, spec);
-  INFO(d.verdict.text);
+  c.fit = base_fit(dir, {c.large, c.small}, run, static_cast<int>(truth.packing_seeds.size()));
+  c.spec.run = run;
+  c.spec.refit_max_evals = 10;
+  return c;
+}
+
+// What both size-effect tests check of the diagnosis beyond its cause: the calibration set and
+// the held-out load, which alone judges (the calibration sizes are not left out in turn).
+void judged_on_the_held_out_load(const ugm::Diagnosis& d, const ugm::CandidateConfirmation& cause) {
   CHECK(d.calibration == std::vector<std::string>{"spheres_14mm", "spheres_8mm"});
   CHECK(d.held_out == std::vector<std::string>{"spheres_8mm_32kN"});
-  const ugm::CandidateConfirmation& cause = the_only_cause(d, "failure size-exponent: alpha", "alpha", 5.5);
-  CHECK(cause.low > 3.0);  // the base model's exponent is ruled out
-  CHECK(cause.fit.best.failure == "size-exponent");
-  // Judged on the held-out load alone: the calibration sizes are not left out in turn.
   REQUIRE(cause.held_out.size() == 1);
   CHECK(cause.held_out.front().experiment == "spheres_8mm_32kN");
   CHECK(cause.held_out.front().fitted_on == std::vector<std::string>{"spheres_14mm", "spheres_8mm"});
+}
+
+}  // namespace
+
+TEST_CASE("diagnose names a planted size exponent of strength fitted on two sizes and nothing else, holds its value and predicts a held-out load better", "[diagnosis][simulation][size]") {
+  // alpha = 5.5 planted (3: the base; inside its search range [0.5, 6]): the fracture odds of the
+  // two sizes differ by about 1.75^2.5 = 4 times more than the base model lets them.
+  // Measured when written (its base fit matched the study row's to every digit; the row,
+  // 2026-12-24): the base fit E 39.3, sigma_w 311 MPa (200 made the data), Bg 10.8 % for 16.9 % on
+  // the 14 mm spheres and 5.4 % for 2.8 % on the 8 mm ones; alpha LM 44.9 (Holm 2.7e-10), beta and
+  // mu_wall alarmed too and not named once alpha is taken; alpha = 5.40 [4.47, 6]; the held-out chi2
+  // from 30.1 to 3.62 (gain 95 % [1.7, 51.2]). On 4 x 4 the same design names alpha alone (LM 12.3)
+  // and refits it to 5.56, but the held-out gain's interval holds zero; with nothing held out the
+  // leave-one-out cannot judge it at all (a size exponent fitted on one size is a second strength
+  // scale: the left-out size's chi2 went from 48.8 to 104).
+  const fs::path dir = ugm::test::scratch("diagnosis_size_exponent");
+  ugm::SynthSpec truth = ugm::default_synth_spec(8);
+  truth.parameters.failure = "size-exponent";
+  truth.parameters.set("alpha", 5.5);
+  const auto [large, small, held, fit, spec] = two_size_case(dir, truth);
+  CHECK(fit.parameters.value("sigma_w_MPa") > 250.0);  // one strength for both sizes: the small spheres' pull it up
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {large, small, held}, spec);
+  INFO(d.verdict.text);
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "failure size-exponent: alpha", "alpha", 5.5);
+  CHECK(cause.low > 3.0);  // the base model's exponent is ruled out
+  CHECK(cause.fit.best.failure == "size-exponent");
+  judged_on_the_held_out_load(d, cause);
+}
+
+TEST_CASE("diagnose names a planted size-dependent weakening fitted on two sizes and nothing else, holds its value and predicts a held-out load better", "[diagnosis][simulation][size]") {
+  // beta = -2 planted (0: the base): after fracture the 8 mm spheres keep Cw = 0.3 (8/13)^-2 = 0.79
+  // of their stiffness, the 14 mm ones 0.26, where the base model gives both 0.3. On 10 and 7 mm
+  // spheres (0.51 and 1, the cap) beta was not alarmed even at 8 x 8 (results/diagnosis-power-study.md):
+  // the sizes here are further apart, and the held-out load breaks more of the small spheres.
+  // Measured when written (the study's row, 2026-12-24): the base fit E 58.7 GPa (45 made the data),
+  // sigma_w 204; beta LM 18.1 (Holm 0.00027), the compliance error alarmed too (9.96, Holm 0.019)
+  // and not named once beta is taken; beta = -1.51 [-2.11, -0.91]; the held-out chi2 from 33.3 to
+  // 3.68 (gain 95 % [4.2, 54.9]). A planted beta of +2 on the same design is taken for the wall's
+  // friction instead (mu_wall = 0.45, with beta still alarmed beside it): both soften the curve.
+  const fs::path dir = ugm::test::scratch("diagnosis_size_dependent_weakening");
+  ugm::SynthSpec truth = ugm::default_synth_spec(8);
+  truth.parameters.weakening = "size-dependent";
+  truth.parameters.set("beta", -2.0);
+  const auto [large, small, held, fit, spec] = two_size_case(dir, truth);
+  CHECK(fit.parameters.value("E_GPa") > 45.0);  // the stiffer small fragments read as a stiffer E
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {large, small, held}, spec);
+  INFO(d.verdict.text);
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "weakening size-dependent: beta", "beta", -2.0);
+  CHECK(cause.high < 0.0);  // the base model's beta = 0 is ruled out
+  CHECK(cause.fit.best.weakening == "size-dependent");
+  judged_on_the_held_out_load(d, cause);
 }
 
 TEST_CASE("with several calibration experiments and none held out, diagnose leaves each out in turn, both models refitted on the other", "[diagnosis][simulation]") {
