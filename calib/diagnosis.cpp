@@ -107,7 +107,8 @@ namespace {
 // cannot be predicted from one of them. A size exponent fitted on 14 mm and 8 mm equal spheres
 // jointly came out at 5.56 for the 5.5 planted, but fitted on either size alone it is a second
 // strength scale, and its predictions of the other size made the leave-one-out chi2 worse (48.8 to
-// 104.4), where it is a cause; and it cost two refits per calibration experiment.
+// 104.4); judged on a held-out load instead it is a cause (at 8 x 8: chi2 30.1 to 3.62,
+// results/diagnosis-power-study.md). The leave-one-out also cost two refits per calibration experiment.
 bool leaves_calibration_out(int calibration_experiments, int experiments) {
   return calibration_experiments >= 2 && experiments == calibration_experiments;
 }

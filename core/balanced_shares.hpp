@@ -27,8 +27,8 @@ class BalancedLoop {
   template <class Combine, class Body>
   Result run(int threads, long count, Result identity, Combine combine, Body body) {
     // One thread has nothing to balance: the whole range, with no team and no clock. Each seed of
-    // a study runs so, and the team's start and the two clock reads cost about a fifth of a
-    // 100-sphere step. The same body over the same range: the same result.
+    // a study runs so, and the team's start and the two clock reads were about a third of a
+    // 100-sphere step (README, "A run of one thread"). The same body over the same range: the same result.
     if (threads == 1) return combine(identity, body(0, count));
     balancer_.prepare(threads);
     seconds_.assign(static_cast<std::size_t>(threads), 0.0);
