@@ -14,6 +14,7 @@
 #include "apps/commands.hpp"
 #include "apps/experiment_loading.hpp"
 #include "apps/gnuplot_figure.hpp"
+#include "apps/reproduction_figures.hpp"
 #include "apps/run_outputs.hpp"
 #include "calib/paper_findings.hpp"
 #include "io/atomic_file.hpp"
@@ -31,12 +32,6 @@ struct ReportOptions {
   std::string out = "results";
   RunOptions run;
 };
-
-std::string fmt(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
 
 void run(const ReportOptions& o) {
   const std::filesystem::path out = o.out;

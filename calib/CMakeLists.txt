@@ -41,3 +41,7 @@ if(UGM_WITH_MPI)
   target_link_libraries(ugm_calib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(ugm_calib PUBLIC UGM_HAVE_MPI=1)
 endif()
+# Unity build (CI time, as apps/CMakeLists.txt): nlohmann-json and Eigen instantiated once per batch.
+# The results do not depend on it: no file's floating point is contracted or reassociated across
+# files (-std=c++17, no -ffast-math), and the engine (core/) is built file by file.
+set_target_properties(ugm_calib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -35,7 +35,7 @@ double round_to(double x, double resolution) {
 
 int decimals_of(double resolution) { return std::max(0, static_cast<int>(std::lround(-std::log10(resolution)))); }
 
-struct LoadingCurve {
+struct LoadingBranchMm {
   std::vector<double> compression_mm, force_kN;
   double force_at(double u_mm) const {
     const auto it = std::lower_bound(compression_mm.begin(), compression_mm.end(), u_mm);
@@ -47,8 +47,8 @@ struct LoadingCurve {
   }
 };
 
-LoadingCurve loading_branch(const RunResult& result) {
-  LoadingCurve c;
+LoadingBranchMm loading_branch(const RunResult& result) {
+  LoadingBranchMm c;
   for (const CurvePoint& p : result.compression.curve) {
     if (p.unloading) break;
     const double u = units::m_to_mm(p.compression_m);
@@ -61,7 +61,7 @@ LoadingCurve loading_branch(const RunResult& result) {
 
 // The logger: a row every random step of piston travel, raw piston position, noisy force.
 // `instrument`: the error the record carries beyond the stated compliance (none for the base model).
-std::string logger_csv(const LoadingCurve& curve, double compliance_mm_per_N, const Instrument& instrument, const LabModel& lab,
+std::string logger_csv(const LoadingBranchMm& curve, double compliance_mm_per_N, const Instrument& instrument, const LabModel& lab,
                        SeededRandom& rng) {
   std::string out = "displacement_mm,force_kN\n";
   const int u_decimals = decimals_of(lab.displacement_resolution_mm), f_decimals = decimals_of(lab.force_resolution_kN);
@@ -214,7 +214,7 @@ void synthesise(const Experiment& definition, const SynthSpec& spec, const std::
                number_text(specimen.mass_g) + " g");
     const RunResult result = simulate(specimen, spec.parameters, run, hooks);
 
-    const LoadingCurve curve = loading_branch(result);
+    const LoadingBranchMm curve = loading_branch(result);
     if (curve.compression_mm.size() < 2) throw std::runtime_error("synth: repetition " + id + " recorded no loading curve");
     const std::string curve_name = id + "_curve.csv";
     curve_files.emplace_back(curve_name, logger_csv(curve, definition.machine_compliance_mm_per_N, *instrument, lab, rng));

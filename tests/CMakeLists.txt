@@ -5,6 +5,10 @@ file(GLOB unit_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*
 add_executable(ugm_unit_tests ${unit_test_sources})
 target_link_libraries(ugm_unit_tests PRIVATE ugm_calib Catch2::Catch2)
 target_compile_definitions(ugm_unit_tests PRIVATE UGM_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Unity build, as the command line's (apps/CMakeLists.txt): Catch2's macros and nlohmann-json are
+# instantiated once per batch, not once per file. Catch2's own main stays a file of its own.
+set_target_properties(ugm_unit_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Each TEST_CASE becomes one CTest test, so CI's output ends in CTest's summary.
 # OMP_NUM_THREADS=1: ctest -j2 runs two tests at once on two cores, and two simulations with two
 # OpenMP threads each spin waiting for cores the other holds (two 3 s runs took over 4 minutes;

@@ -18,7 +18,7 @@ namespace {
 
 using ugm::test::fixtures;
 
-fs::path scratch(const std::string& name) { return ugm::test::scratch("fit_" + name); }
+fs::path fit_scratch(const std::string& name) { return ugm::test::scratch("fit_" + name); }
 
 // Four synthetic repetitions of mini_crush at E 30 GPa, sigma_w 220 MPa, Cw 0.5 (not the defaults).
 ugm::Experiment mini_crush_data(const fs::path& dir) {
@@ -47,7 +47,7 @@ TEST_CASE("first crossings of force levels ignore the drops after them", "[fit]"
 }
 
 TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][slow]") {
-  const fs::path dir = scratch("recovery");
+  const fs::path dir = fit_scratch("recovery");
   const ugm::Experiment data = mini_crush_data(dir);
 
   ugm::FitSpec spec;
@@ -71,7 +71,7 @@ TEST_CASE("a fit recovers E, sigma_w and Cw that made synthetic data", "[fit][sl
 }
 
 TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points and adds one mirror point per parameter for its uncertainty", "[fit][slow]") {
-  const fs::path dir = scratch("recovery_gauss_newton");
+  const fs::path dir = fit_scratch("recovery_gauss_newton");
   const ugm::Experiment data = mini_crush_data(dir);
   ugm::FitSpec spec;
   spec.fit = {"E_GPa", "sigma_w_MPa"};  // from the paper's 45 GPa, 300 MPa; Cw as the data were made
@@ -101,7 +101,7 @@ TEST_CASE("a Gauss-Newton fit finds E and sigma_w within its budget of points an
 }
 
 TEST_CASE("a parameter the data cannot see is reported as not identifiable", "[fit][slow]") {
-  const fs::path dir = scratch("identifiability");
+  const fs::path dir = fit_scratch("identifiability");
   ugm::SynthSpec truth = ugm::default_synth_spec(3);
   truth.run.cache_dir = dir / "cache";
   ugm::synthesise(ugm::load_experiment((fixtures / "mini_no_break").string()), truth, dir / "data");
@@ -137,7 +137,7 @@ TEST_CASE("m from seed scatter interpolates log(sd) in m and says when the sprea
 }
 
 TEST_CASE("the paper's staged procedure fits E without breakage, then sigma_w and Cw, then reports m", "[fit][paper][slow]") {
-  const fs::path dir = scratch("paper");
+  const fs::path dir = fit_scratch("paper");
   const ugm::Experiment data = mini_crush_data(dir);
 
   ugm::PaperProcedureSpec spec;
@@ -172,7 +172,7 @@ TEST_CASE("the paper's staged procedure fits E without breakage, then sigma_w an
 }
 
 TEST_CASE("a fit refuses bad input before any simulation", "[fit]") {
-  const fs::path dir = scratch("bad_input");
+  const fs::path dir = fit_scratch("bad_input");
   const ugm::Experiment no_data = ugm::load_experiment((fixtures / "mini_equal").string());
   ugm::FitSpec spec;
   spec.fit = {"E_GPa"};
@@ -198,7 +198,7 @@ TEST_CASE("a joint fit adds the experiments' residuals and their information", "
   // The same measurements under two ids: the joint objective is each one's residuals twice, so at
   // the same point the objective doubles and J^T J doubles, and each standard error shrinks by
   // sqrt(2) times the ratio of the chi2/dof scales (which may only widen an interval).
-  const fs::path dir = scratch("joint");
+  const fs::path dir = fit_scratch("joint");
   const ugm::Experiment a = mini_crush_data(dir);
   ugm::Experiment b = a;
   b.id = a.id + "_again";

@@ -8,14 +8,14 @@
 #include "core/dem_system.hpp"
 #include "core/seeded_random.hpp"
 #include "core/time_step.hpp"
+#include "tests/test_materials.hpp"
 
 using ugm::DemSystem;
 using ugm::Particles;
 
 namespace {
-constexpr double density = 2650.0;
 constexpr double modulus = 45e9;
-double sphere_mass(double r) { return density * 4.0 / 3.0 * M_PI * r * r * r; }
+using ugm::test::granite_sphere_mass_kg;
 
 ugm::Mould open_mould() { return ugm::Mould{0.05, 1e9, 0.0, false}; }
 
@@ -27,13 +27,13 @@ void settle(DemSystem& system, double dt, int steps) {
 TEST_CASE("a sphere resting on the plate carries mg", "[dem][statics]") {
   Particles p;
   const double r = 6.5e-3;
-  p.add(0.0, 0.0, r + 1e-5, r, sphere_mass(r), modulus);
+  p.add(0.0, 0.0, r + 1e-5, r, granite_sphere_mass_kg(r), modulus);
   ugm::MaterialParameters material;
   material.local_damping = 0.7;
   DemSystem system(p, material, open_mould(), 1e-3);
   const double dt = ugm::stable_time_step(system.particles(), material).time_step_s;
   settle(system, dt, 20000);
-  const double weight = sphere_mass(r) * material.gravity_m_per_s2;
+  const double weight = granite_sphere_mass_kg(r) * material.gravity_m_per_s2;
   CHECK(system.wall_forces().plate_N == Approx(weight).epsilon(1e-6));
   CHECK(std::abs(system.particles().vz[0]) < 1e-9);
 }
@@ -42,13 +42,13 @@ TEST_CASE("a column of equal spheres carries the weight above each contact", "[d
   Particles p;
   const double r = 6.5e-3;
   const int count = 6;
-  for (int k = 0; k < count; ++k) p.add(0.0, 0.0, r + k * (2 * r + 1e-5), r, sphere_mass(r), modulus);
+  for (int k = 0; k < count; ++k) p.add(0.0, 0.0, r + k * (2 * r + 1e-5), r, granite_sphere_mass_kg(r), modulus);
   ugm::MaterialParameters material;
   material.local_damping = 0.7;
   DemSystem system(p, material, open_mould(), 1e-3);
   const double dt = ugm::stable_time_step(system.particles(), material).time_step_s;
   settle(system, dt, 40000);
-  const double weight = sphere_mass(r) * material.gravity_m_per_s2;
+  const double weight = granite_sphere_mass_kg(r) * material.gravity_m_per_s2;
   CHECK(system.wall_forces().plate_N == Approx(count * weight).epsilon(1e-6));
   const auto forces = system.pair_forces();
   REQUIRE(forces.size() == count - 1);
@@ -62,8 +62,8 @@ TEST_CASE("a column of equal spheres carries the weight above each contact", "[d
 TEST_CASE("a head-on collision in the elastic range conserves energy", "[dem][energy]") {
   Particles p;
   const double r = 6.5e-3, v = 0.025;
-  p.add(0.0, 0.0, 0.1, r, sphere_mass(r), modulus);
-  p.add(2 * r + 1e-6, 0.0, 0.1, r, sphere_mass(r), modulus);
+  p.add(0.0, 0.0, 0.1, r, granite_sphere_mass_kg(r), modulus);
+  p.add(2 * r + 1e-6, 0.0, 0.1, r, granite_sphere_mass_kg(r), modulus);
   p.vx[0] = v, p.vx[1] = -v;
   ugm::MaterialParameters material;
   material.local_damping = 0.0;
@@ -92,7 +92,7 @@ TEST_CASE("total energy never grows without external work in a closed box", "[de
   // A loose lattice of spheres with random velocities, head fixed on top: nothing does work.
   for (int k = 0; k < 60; ++k) {
     const int ix = k % 4, iy = (k / 4) % 4, iz = k / 16;
-    p.add(-0.024 + 0.016 * ix, -0.024 + 0.016 * iy, 0.01 + 0.016 * iz, r, sphere_mass(r), modulus);
+    p.add(-0.024 + 0.016 * ix, -0.024 + 0.016 * iy, 0.01 + 0.016 * iz, r, granite_sphere_mass_kg(r), modulus);
     p.vx.back() = 0.5 * (random.uniform_open() - 0.5);
     p.vy.back() = 0.5 * (random.uniform_open() - 0.5);
     p.vz.back() = 0.5 * (random.uniform_open() - 0.5);
@@ -120,7 +120,7 @@ TEST_CASE("local damping leaves a force-free flight alone, and the settling drag
   // crossing a void with no force on it keeps its speed.
   Particles p;
   const double r = 1e-3;
-  p.add(0.0, 0.0, 0.02, r, sphere_mass(r), modulus);
+  p.add(0.0, 0.0, 0.02, r, granite_sphere_mass_kg(r), modulus);
   p.vx[0] = 0.5;
   p.vy[0] = -0.2;
   ugm::MaterialParameters material;

@@ -19,7 +19,7 @@ namespace {
 
 using ugm::test::fixtures;
 
-fs::path scratch(const std::string& name) { return ugm::test::scratch("data_" + name); }
+fs::path data_scratch(const std::string& name) { return ugm::test::scratch("data_" + name); }
 
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
@@ -50,7 +50,7 @@ TEST_CASE("a hand-written lab dataset loads unchanged", "[data]") {
 }
 
 TEST_CASE("the compliance correction applies to piston curves only", "[data]") {
-  const fs::path dir = scratch("compliance");
+  const fs::path dir = data_scratch("compliance");
   const std::string csv = "displacement_mm,force_kN\n0.0,1.0\n1.0,11.0\n";
   write(dir / "a.csv", csv);
   for (const std::string kind : {"piston", "compression"}) {
@@ -67,7 +67,7 @@ TEST_CASE("the compliance correction applies to piston curves only", "[data]") {
 }
 
 TEST_CASE("the band of repetitions on a common grid", "[data]") {
-  const fs::path dir = scratch("band");
+  const fs::path dir = data_scratch("band");
   // Two straight lines, F = 10 u and F = 20 u (kN, mm), the second stopping at 1 mm.
   write(dir / "r1.csv", "displacement_mm,force_kN\n0,0\n2,20\n");
   write(dir / "r2.csv", "displacement_mm,force_kN\n0,0\n0.25,5\n1,20\n");
@@ -94,7 +94,7 @@ TEST_CASE("the band of repetitions on a common grid", "[data]") {
 }
 
 TEST_CASE("a repetition needs both sieve arrays or neither", "[data]") {
-  const fs::path dir = scratch("one_sieve_array");
+  const fs::path dir = data_scratch("one_sieve_array");
   write(dir / "experiment.json",
         R"({"id": "s", "specimen": {"mass_g": 100}, "gradation": {"sieves_mm": [8, 16], "passing_percent": [0, 100]},
             "test": {"pmax_kN": 20}, "sieves_mm": [4, 8, 16],

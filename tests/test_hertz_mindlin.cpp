@@ -10,16 +10,16 @@
 #include "core/contact_pair.hpp"
 #include "core/dem_system.hpp"
 #include "core/hertz_mindlin_law.hpp"
+#include "tests/test_materials.hpp"
 
 using Eigen::Vector3d;
 using ugm::HertzMindlinLaw;
 
 namespace {
-const ugm::ElasticSolid granite{45e9, 0.15};
-const ugm::ElasticSolid steel{200e9, 0.3};
-constexpr double density = 2650.0;
-double sphere_mass(double r) { return density * 4.0 / 3.0 * M_PI * r * r * r; }
-const Vector3d z_normal(0, 0, 1);
+using ugm::test::granite;
+using ugm::test::steel;
+using ugm::test::z_normal;
+using ugm::test::granite_sphere_mass_kg;
 
 ugm::MaterialParameters hertz_material(double restitution) {
   ugm::MaterialParameters m;
@@ -38,8 +38,8 @@ struct Collision {
 };
 Collision collide(double radius, double speed, double restitution, double dt) {
   ugm::Particles p;
-  p.add(-radius - 1e-6, 0.0, 0.5, radius, sphere_mass(radius), granite.youngs_modulus_Pa);
-  p.add(radius + 1e-6, 0.0, 0.5, radius, sphere_mass(radius), granite.youngs_modulus_Pa);
+  p.add(-radius - 1e-6, 0.0, 0.5, radius, granite_sphere_mass_kg(radius), granite.youngs_modulus_Pa);
+  p.add(radius + 1e-6, 0.0, 0.5, radius, granite_sphere_mass_kg(radius), granite.youngs_modulus_Pa);
   p.vx = {speed, -speed};
   ugm::MaterialParameters material = hertz_material(restitution);
   material.gravity_m_per_s2 = 0.0;
@@ -60,7 +60,7 @@ TEST_CASE("Hertz-Mindlin: the static normal force is Hertz's 4/3 E* sqrt(R*) d^1
   const double r = 4e-3, radius = ugm::effective_radius(r, r);
   const double e_star = ugm::effective_modulus(granite, granite);
   CHECK(e_star == Approx(45e9 / (2 * (1 - 0.15 * 0.15))).epsilon(1e-14));
-  const HertzMindlinLaw law(radius, e_star, ugm::effective_shear_modulus(granite, granite), sphere_mass(r) / 2, 0.5, 0.7);
+  const HertzMindlinLaw law(radius, e_star, ugm::effective_shear_modulus(granite, granite), granite_sphere_mass_kg(r) / 2, 0.5, 0.7);
   for (double overlap : {1e-7, 1e-6, 2e-5}) {
     const auto response = law.evaluate(overlap, z_normal, Vector3d::Zero(), 1e-7, Vector3d::Zero());
     CHECK(response.normal_force_N == Approx(4.0 / 3.0 * e_star * std::sqrt(radius) * std::pow(overlap, 1.5)).epsilon(1e-13));
@@ -114,7 +114,7 @@ TEST_CASE("Hertz-Mindlin: a restitution coefficient e outside 0 < e <= 1 is refu
 TEST_CASE("Hertz-Mindlin in the engine: an undamped collision lasts Hertz's time, reaches his overlap and gives the speed back",
           "[hertz_mindlin][dem]") {
   const double r = 3e-3, speed = 0.5;  // each sphere at 0.5 m/s: 1 m/s of approach
-  const double m_star = sphere_mass(r) / 2, radius = r / 2, e_star = ugm::effective_modulus(granite, granite);
+  const double m_star = granite_sphere_mass_kg(r) / 2, radius = r / 2, e_star = ugm::effective_modulus(granite, granite);
   // Hertz: d_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), t = 2 (d_max / v) int_0^1 (1 - x^(5/2))^(-1/2) dx,
   // the integral (2/5) B(2/5, 1/2).
   const double approach = 2 * speed;
@@ -140,7 +140,7 @@ TEST_CASE("Hertz-Mindlin in the engine: damping with d^(1/4) gives one restituti
 
 TEST_CASE("Hertz-Mindlin in the engine: a sphere on the steel plate comes to rest at Hertz's overlap under its weight",
           "[hertz_mindlin][dem][statics]") {
-  const double r = 5e-3, m = sphere_mass(r);
+  const double r = 5e-3, m = granite_sphere_mass_kg(r);
   ugm::Particles p;
   p.add(0.0, 0.0, r + 1e-6, r, m, granite.youngs_modulus_Pa);
   const ugm::MaterialParameters material = hertz_material(0.5);
@@ -159,7 +159,7 @@ TEST_CASE("Hertz-Mindlin in the engine: the forces of the peers' contact check, 
   // plate, sliding at 1 mm/s; sphere 3 20 um into sphere 2 and sliding over it at 1 mm/s. Both
   // engines print (results/check_contact.txt) the forces before a step and after one of 1e-7 s.
   ugm::Particles p;
-  const double r = 6.5e-3, m = sphere_mass(r);
+  const double r = 6.5e-3, m = granite_sphere_mass_kg(r);
   p.add(0.0, 0.0, 0.00649, r, m, granite.youngs_modulus_Pa);
   p.add(0.03, 0.0, 0.02, r, m, granite.youngs_modulus_Pa);
   p.add(0.03, 0.0, 0.03298, r, m, granite.youngs_modulus_Pa);
@@ -188,8 +188,8 @@ TEST_CASE("Hertz-Mindlin in the engine: unequal spheres whose tangential damping
   // mu F_N (0.8 mN): LIGGGHTS caps only the spring. Its printed forces on the small sphere,
   // before a step and after one of 0.1 us (`run 0`, `run 1`):
   ugm::Particles p;
-  p.add(0.03, 0.0, 0.02, 0.00299, sphere_mass(0.00299), granite.youngs_modulus_Pa);
-  p.add(0.03, 0.0, 0.02471859, 0.0017286, sphere_mass(0.0017286), granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.02, 0.00299, granite_sphere_mass_kg(0.00299), granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.02471859, 0.0017286, granite_sphere_mass_kg(0.0017286), granite.youngs_modulus_Pa);
   p.vx = {0.0, 0.0013}, p.vy = {0.0, 0.0004}, p.vz = {0.0, -0.0001};
   ugm::MaterialParameters material = hertz_material(0.5);
   material.gravity_m_per_s2 = 0.0;
@@ -216,9 +216,9 @@ TEST_CASE("Hertz-Mindlin in the engine: a pair that parts and touches again resu
   // 1561-2202 and the lower one again from 3811. Its printed forces on the small sphere (`fix print`,
   // 15 digits) at the new touch, one step later and inside that contact:
   ugm::Particles p;
-  const double heavy = 1000.0 * sphere_mass(0.005);
+  const double heavy = 1000.0 * granite_sphere_mass_kg(0.005);
   p.add(0.03, 0.0, 0.02, 0.005, heavy, granite.youngs_modulus_Pa);
-  p.add(0.03, 0.0, 0.028001, 0.003, sphere_mass(0.003), granite.youngs_modulus_Pa);
+  p.add(0.03, 0.0, 0.028001, 0.003, granite_sphere_mass_kg(0.003), granite.youngs_modulus_Pa);
   p.add(0.03, 0.0, 0.036002, 0.005, heavy, granite.youngs_modulus_Pa);
   p.vx = {0.0, 0.003, 0.0}, p.vy = {0.0, 0.001, 0.0}, p.vz = {0.0, -0.05, 0.0};
   ugm::MaterialParameters material = hertz_material(0.5);

@@ -8,13 +8,14 @@
 
 #include "core/contact_pair.hpp"
 #include "core/normal_law.hpp"
+#include "tests/test_materials.hpp"
 
 using ugm::NormalHistory;
 using ugm::NormalLaw;
 
 namespace {
 
-const ugm::ElasticSolid granite{45e9, 0.15};
+using ugm::test::granite;
 
 NormalLaw particle_pair(double radius1_m, double radius2_m) {
   return NormalLaw(ugm::effective_radius(radius1_m, radius2_m), ugm::effective_modulus(granite, granite));

@@ -23,7 +23,7 @@ namespace {
 
 using ugm::test::fixtures;
 
-fs::path scratch(const std::string& name) { return ugm::test::scratch("db_" + name); }
+fs::path db_scratch(const std::string& name) { return ugm::test::scratch("db_" + name); }
 
 ugm::RunOptions mini_options(const fs::path& dir) {
   ugm::RunOptions o;
@@ -34,7 +34,7 @@ ugm::RunOptions mini_options(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("a schema-3 database takes diagnosis studies, with its studies and their links kept", "[db][diagnosis]") {
-  const fs::path dir = scratch("migrate_v4");
+  const fs::path dir = db_scratch("migrate_v4");
   const fs::path file = dir / "v3.sqlite";
   ugm::RunDatabase::create_at_version(file, 3);
   {
@@ -64,7 +64,7 @@ TEST_CASE("a schema-3 database takes diagnosis studies, with its studies and the
 }
 
 TEST_CASE("an older database is migrated with its runs intact", "[db]") {
-  const fs::path dir = scratch("migrate");
+  const fs::path dir = db_scratch("migrate");
   const fs::path file = dir / "old.sqlite";
   ugm::RunDatabase::create_at_version(file, 1);
   REQUIRE(ugm::RunDatabase::schema_version_of(file) == 1);
@@ -91,7 +91,7 @@ TEST_CASE("an older database is migrated with its runs intact", "[db]") {
 }
 
 TEST_CASE("a newer database and a file that is not a database are refused clearly", "[db]") {
-  const fs::path dir = scratch("refuse");
+  const fs::path dir = db_scratch("refuse");
   const fs::path newer = dir / "newer.sqlite";
   { ugm::RunDatabase db(newer); }
   { ugm::SqliteConnection c(newer, ugm::SqliteConnection::Mode::read_write_create); c.execute("PRAGMA user_version = 99"); }
@@ -103,7 +103,7 @@ TEST_CASE("a newer database and a file that is not a database are refused clearl
 }
 
 TEST_CASE("a reused run is bit-identical to the simulated one", "[db][simulation]") {
-  const fs::path dir = scratch("reuse");
+  const fs::path dir = db_scratch("reuse");
   ugm::RunDatabase db(dir / "runs.sqlite");
   const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
   const ugm::ModelParameters p;
@@ -140,7 +140,7 @@ TEST_CASE("a reused run is bit-identical to the simulated one", "[db][simulation
 }
 
 TEST_CASE("filters reach SQL only as bound values", "[db]") {
-  const fs::path dir = scratch("filters");
+  const fs::path dir = db_scratch("filters");
   ugm::RunDatabase db(dir / "runs.sqlite");
   const ugm::Experiment mini = ugm::load_experiment((fixtures / "mini_equal").string());
   ugm::ModelParameters p;
@@ -172,7 +172,7 @@ TEST_CASE("filters reach SQL only as bound values", "[db]") {
 }
 
 TEST_CASE("runs sql refuses anything but one read-only SELECT", "[db]") {
-  const fs::path dir = scratch("sql");
+  const fs::path dir = db_scratch("sql");
   const fs::path file = dir / "runs.sqlite";
   { ugm::RunDatabase db(file); }
   for (const std::string bad : {"DELETE FROM runs", "UPDATE runs SET cw = 1", "DROP TABLE runs", "ATTACH 'other.db' AS other",
@@ -191,7 +191,7 @@ TEST_CASE("processes that create one database at the same moment all open it", "
   // Four processes released at one instant open a file that does not exist yet, 20 times. The
   // switch of a new file to WAL takes an exclusive lock outside SQLite's busy handler, and failed
   // one of two `simulate`s with "database is locked" in 3 of 17 pairs before it was retried.
-  const fs::path dir = scratch("first_use");
+  const fs::path dir = db_scratch("first_use");
   constexpr int rounds = 20, processes = 4;
   int failures = 0;
   for (int round = 0; round < rounds; ++round) {

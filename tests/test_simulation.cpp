@@ -10,6 +10,7 @@
 
 #include "core/loading_protocol.hpp"
 #include "io/packing_store.hpp"
+#include "tests/test_paths.hpp"
 #include "core/porosity.hpp"
 #include "io/simulation.hpp"
 #include "core/time_step.hpp"
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path fixtures = fs::path(UGM_TEST_SOURCE_DIR) / "experiments";
+using ugm::test::fixtures;
 
 fs::path fresh_cache(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("ugm_test_cache_" + name);

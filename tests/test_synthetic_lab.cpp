@@ -21,7 +21,7 @@ namespace {
 using ugm::test::fixtures;
 const fs::path shipped = fs::path(UGM_TEST_SOURCE_DIR) / ".." / "experiments";
 
-fs::path scratch(const std::string& name) { return ugm::test::scratch("synth_" + name, false); }
+fs::path synth_scratch(const std::string& name) { return ugm::test::scratch("synth_" + name, false); }
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -46,7 +46,7 @@ ugm::SynthSpec mini_spec(const fs::path& cache) {
 }  // namespace
 
 TEST_CASE("a synthetic dataset loads back with the simulated Bg and curve", "[synth]") {
-  const fs::path cache = scratch("cache_roundtrip"), out = scratch("roundtrip");
+  const fs::path cache = synth_scratch("cache_roundtrip"), out = synth_scratch("roundtrip");
   const ugm::Experiment definition = ugm::load_experiment((fixtures / "mini_equal").string());
   const ugm::SynthSpec spec = mini_spec(cache);
   ugm::synthesise(definition, spec, out);
@@ -98,7 +98,7 @@ TEST_CASE("a synthetic dataset loads back with the simulated Bg and curve", "[sy
 }
 
 TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance", "[synth]") {
-  const fs::path cache = scratch("cache_regenerate"), first = scratch("first"), second = scratch("second");
+  const fs::path cache = synth_scratch("cache_regenerate"), first = synth_scratch("first"), second = synth_scratch("second");
   ugm::SynthSpec spec = mini_spec(cache);
   spec.parameters.set("sigma_w_MPa", 250.0);
   spec.lab.noise_seed = 7;
@@ -115,7 +115,7 @@ TEST_CASE("a synthetic dataset regenerates bit for bit from its own provenance",
   CHECK(recovered.run.preparation.levelling_plate_N == spec.run.preparation.levelling_plate_N);
   CHECK(recovered.run.preparation.levelling_plate_kPa == spec.run.preparation.levelling_plate_kPa);
   ugm::SynthSpec again = recovered;
-  again.run.cache_dir = scratch("cache_regenerate_fresh");  // from scratch: the packings too
+  again.run.cache_dir = synth_scratch("cache_regenerate_fresh");  // from scratch: the packings too
   ugm::synthesise(made, again, second);
   for (const char* file : {"r1_curve.csv", "r2_curve.csv"}) CHECK(slurp(first / file) == slurp(second / file));
   CHECK(without_code_version(first / "experiment.json") == without_code_version(second / "experiment.json"));
@@ -125,8 +125,8 @@ TEST_CASE("the shipped single_20kN dataset regenerates exactly from its provenan
   const ugm::Experiment data = ugm::load_experiment((shipped / "single_20kN").string());
   REQUIRE(data.provenance_kind == "synthetic");
   ugm::SynthSpec spec = ugm::synth_spec_from_provenance(data);
-  spec.run.cache_dir = scratch("cache_shipped");
-  const fs::path out = scratch("shipped_single_20kN");
+  spec.run.cache_dir = synth_scratch("cache_shipped");
+  const fs::path out = synth_scratch("shipped_single_20kN");
   ugm::synthesise(data, spec, out);
   for (const auto& rep : data.repetitions)
     CHECK(slurp(out / rep.curve_file.filename()) == slurp(rep.curve_file));

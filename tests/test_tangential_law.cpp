@@ -9,15 +9,16 @@
 #include "core/contact_pair.hpp"
 #include "core/normal_law.hpp"
 #include "core/tangential_law.hpp"
+#include "tests/test_materials.hpp"
 
 using Eigen::Vector3d;
 using ugm::TangentialHistory;
 using ugm::TangentialLaw;
 
 namespace {
-const ugm::ElasticSolid granite{45e9, 0.15};
+using ugm::test::granite;
+using ugm::test::z_normal;
 const ugm::NormalLaw pair_law(3.25e-3, ugm::effective_modulus(granite, granite));
-const Vector3d z_normal(0, 0, 1);
 }  // namespace
 
 TEST_CASE("Mindlin stiffness follows eq. 13", "[tangential]") {
