@@ -65,14 +65,16 @@ fs::path without_provenance(const fs::path& dataset, const fs::path& out) {
 
 // A planted-effect test's data and base fit: both mini experiments made by `truth` (its repetitions,
 // 4 or 8, sigma_w 200 MPa, the planted candidate set by the caller), the base model fitted on the
-// equal spheres with K = the repetitions, and a diagnosis spec over them with short refits.
+// equal spheres (or on both) with K = the repetitions, and a diagnosis spec over them with short refits.
 struct PlantedCase {
   ugm::Experiment graded, spheres;
   ugm::FitRecord fit;
   ugm::DiagnosisSpec spec;
 };
 // `truth.run`'s head speed control is every run's, the fit's and the diagnosis's too.
-PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::path& fixtures = ugm::test::fixtures) {
+enum class BaseFitOn { spheres, both };
+PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::path& fixtures = ugm::test::fixtures,
+                         BaseFitOn fit_on = BaseFitOn::spheres) {
   truth.parameters.set("sigma_w_MPa", 200.0);
   truth.run.cache_dir = shared_cache();
   for (const char* id : {"mini_graded", "mini_crush"}) ugm::synthesise(ugm::load_experiment((fixtures / id).string()), truth, dir / id);
@@ -80,7 +82,9 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::pa
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
   run.target_inertial_number = truth.run.target_inertial_number;
-  c.fit = base_fit(dir, {c.spheres}, run, static_cast<int>(truth.packing_seeds.size()));  // the base model: the record read as it is
+  // The base model: the record read as it is.
+  const std::vector<ugm::Experiment> fitted = fit_on == BaseFitOn::both ? std::vector<ugm::Experiment>{c.spheres, c.graded} : std::vector<ugm::Experiment>{c.spheres};
+  c.fit = base_fit(dir, fitted, run, static_cast<int>(truth.packing_seeds.size()));
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
   return c;
@@ -288,61 +292,86 @@ TEST_CASE("diagnose names a planted compliance error on 8 repetitions and nothin
 
 namespace {
 
+// A copy of mini_crush of another sphere size, mass or load, as experiment `id`.
+struct SpecimenDesign {
+  std::string id;
+  double diameter_mm, mass_g, pmax_kN;
+};
+// Two calibration experiments fitted jointly and one held out (other specimens).
+struct JointDesign {
+  SpecimenDesign first, second, held;
+};
+
 // The design of the size-effect tests: on 100 spheres of one size (or of 5.6-16 mm) a size effect
 // reads as a change of sigma_w or cw, which the base fit takes (alpha 95 % absorbed,
 // results/diagnosis-power-study.md). So the calibration set is two equal-sphere copies of
 // mini_crush, 67 spheres of 14 mm (250 g, about twice as tall) and 196 of 8 mm, both loaded to
 // 24 kN and fitted jointly (E and sigma_w, K = 8); the held-out experiment is the 8 mm spheres
-// loaded to 32 kN, other specimens (packing seeds 111-118, strength seeds 211-218, noise seed 11).
-// `truth` (the planted candidate set by the caller) makes all three: 8 repetitions, sigma_w 200
-// MPa, every run at I = 2.75e-4. The study's rows: HELD_OUT=small:32 REPETITIONS=8 LARGE_MM=14
-// LARGE_MASS_G=250 SMALL_MM=8 scripts/two_size_study.sh OUT 8 <planted>.
-struct TwoSizeCase {
-  ugm::Experiment large, small, held;
+// loaded to 32 kN. The study's rows: HELD_OUT=small:32 REPETITIONS=8 LARGE_MM=14 LARGE_MASS_G=250
+// SMALL_MM=8 scripts/two_size_study.sh OUT 8 <planted>.
+const JointDesign two_sizes{{"spheres_14mm", 14.0, 250.0, 24.0}, {"spheres_8mm", 8.0, 139.0, 24.0}, {"spheres_8mm_32kN", 8.0, 139.0, 32.0}};
+
+// The design of the wall-friction test: on the two sizes above the large spheres are also the tall
+// specimen, so "the large ones break more" (a size exponent) and "the tall one loses less force to
+// the wall" (a lower mu_wall) are one signature. Here the spheres are of one size, mini_crush's
+// 10 mm, at two heights: 180 spheres (250 g, about 1.8 times as tall) and 100 (139 g), both loaded
+// to 24 kN and fitted jointly; a size effect is then a change of strength that sigma_w takes on
+// both, and only the wall's friction moves the tall specimen differently from the short one. The
+// held-out experiment is the tall specimen loaded to 32 kN. The study's row: HELD_OUT=large:32
+// REPETITIONS=8 LARGE_MM=10 SMALL_MM=10 LARGE_MASS_G=250 scripts/two_size_study.sh OUT 8 --mu-wall 0.3.
+const JointDesign two_heights{{"tall_10mm", 10.0, 250.0, 24.0}, {"short_10mm", 10.0, 139.0, 24.0}, {"tall_10mm_32kN", 10.0, 250.0, 32.0}};
+
+// `truth` (the planted candidate set by the caller) makes all three experiments of `design`: 8
+// repetitions, sigma_w 200 MPa, every run at I = 2.75e-4; the held-out one from other specimens
+// (packing seeds 111-118, strength seeds 211-218, noise seed 11). The base model (E and sigma_w)
+// is fitted on the first two with K = 8.
+struct JointCase {
+  ugm::Experiment first, second, held;
   ugm::FitRecord fit;
   ugm::DiagnosisSpec spec;
 };
-TwoSizeCase two_size_case(const fs::path& dir, ugm::SynthSpec truth) {
-  const auto copy = [&](const std::string& id, double diameter_mm, double mass_g, double pmax_kN) {
+JointCase joint_case(const fs::path& dir, ugm::SynthSpec truth, const JointDesign& design) {
+  const auto copy = [&](const SpecimenDesign& s) {
     std::ifstream in(ugm::test::fixtures / "mini_crush" / "experiment.json");
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
-    j["id"] = id;
-    j["specimen"]["dem"]["diameter_mm"] = diameter_mm;
-    j["specimen"]["mass_g"] = mass_g;
-    j["test"]["pmax_kN"] = pmax_kN;
-    fs::create_directories(dir / "fixtures" / id);
-    std::ofstream(dir / "fixtures" / id / "experiment.json") << j.dump(2);
-    return ugm::load_experiment((dir / "fixtures" / id).string());
+    j["id"] = s.id;
+    j["specimen"]["dem"]["diameter_mm"] = s.diameter_mm;
+    j["specimen"]["mass_g"] = s.mass_g;
+    j["test"]["pmax_kN"] = s.pmax_kN;
+    fs::create_directories(dir / "fixtures" / s.id);
+    std::ofstream(dir / "fixtures" / s.id / "experiment.json") << j.dump(2);
+    return ugm::load_experiment((dir / "fixtures" / s.id).string());
   };
   truth.parameters.set("sigma_w_MPa", 200.0);
   truth.run.cache_dir = shared_cache();
   truth.run.target_inertial_number = 2.75e-4;
-  ugm::synthesise(copy("spheres_14mm", 14.0, 250.0, 24.0), truth, dir / "spheres_14mm");
-  ugm::synthesise(copy("spheres_8mm", 8.0, 139.0, 24.0), truth, dir / "spheres_8mm");
+  ugm::synthesise(copy(design.first), truth, dir / design.first.id);
+  ugm::synthesise(copy(design.second), truth, dir / design.second.id);
   ugm::SynthSpec other_specimens = truth;
   for (std::size_t k = 0; k < other_specimens.packing_seeds.size(); ++k)
     other_specimens.packing_seeds[k] = 111 + k, other_specimens.strength_seeds[k] = 211 + k;
   other_specimens.lab.noise_seed = 11;
-  ugm::synthesise(copy("spheres_8mm_32kN", 8.0, 139.0, 32.0), other_specimens, dir / "spheres_8mm_32kN");
-  TwoSizeCase c{ugm::load_experiment((dir / "spheres_14mm").string()), ugm::load_experiment((dir / "spheres_8mm").string()),
-                ugm::load_experiment((dir / "spheres_8mm_32kN").string()), {}, {}};
+  ugm::synthesise(copy(design.held), other_specimens, dir / design.held.id);
+  JointCase c{ugm::load_experiment((dir / design.first.id).string()), ugm::load_experiment((dir / design.second.id).string()),
+              ugm::load_experiment((dir / design.held.id).string()), {}, {}};
   ugm::RunOptions run;
   run.cache_dir = shared_cache();
   run.target_inertial_number = truth.run.target_inertial_number;
-  c.fit = base_fit(dir, {c.large, c.small}, run, static_cast<int>(truth.packing_seeds.size()));
+  c.fit = base_fit(dir, {c.first, c.second}, run, static_cast<int>(truth.packing_seeds.size()));
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
   return c;
 }
 
-// What both size-effect tests check of the diagnosis beyond its cause: the calibration set and
-// the held-out load, which alone judges (the calibration sizes are not left out in turn).
-void judged_on_the_held_out_load(const ugm::Diagnosis& d, const ugm::CandidateConfirmation& cause) {
-  CHECK(d.calibration == std::vector<std::string>{"spheres_14mm", "spheres_8mm"});
-  CHECK(d.held_out == std::vector<std::string>{"spheres_8mm_32kN"});
+// What the joint-design tests check of the diagnosis beyond its cause: the calibration set and
+// the held-out experiment, which alone judges (the calibration experiments are not left out in turn).
+void judged_on_the_held_out_experiment(const ugm::Diagnosis& d, const ugm::CandidateConfirmation& cause, const JointDesign& design) {
+  const std::vector<std::string> calibration{design.first.id, design.second.id};
+  CHECK(d.calibration == calibration);
+  CHECK(d.held_out == std::vector<std::string>{design.held.id});
   REQUIRE(cause.held_out.size() == 1);
-  CHECK(cause.held_out.front().experiment == "spheres_8mm_32kN");
-  CHECK(cause.held_out.front().fitted_on == std::vector<std::string>{"spheres_14mm", "spheres_8mm"});
+  CHECK(cause.held_out.front().experiment == design.held.id);
+  CHECK(cause.held_out.front().fitted_on == calibration);
 }
 
 }  // namespace
@@ -362,14 +391,14 @@ TEST_CASE("diagnose names a planted size exponent of strength fitted on two size
   ugm::SynthSpec truth = ugm::default_synth_spec(8);
   truth.parameters.failure = "size-exponent";
   truth.parameters.set("alpha", 5.5);
-  const auto [large, small, held, fit, spec] = two_size_case(dir, truth);
+  const auto [large, small, held, fit, spec] = joint_case(dir, truth, two_sizes);
   CHECK(fit.parameters.value("sigma_w_MPa") > 250.0);  // one strength for both sizes: the small spheres' pull it up
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {large, small, held}, spec);
   INFO(d.verdict.text);
   const ugm::CandidateConfirmation& cause = the_only_cause(d, "failure size-exponent: alpha", "alpha", 5.5);
   CHECK(cause.low > 3.0);  // the base model's exponent is ruled out
   CHECK(cause.fit.best.failure == "size-exponent");
-  judged_on_the_held_out_load(d, cause);
+  judged_on_the_held_out_experiment(d, cause, two_sizes);
 }
 
 TEST_CASE("diagnose names a planted size-dependent weakening fitted on two sizes and nothing else, holds its value and predicts a held-out load better", "[diagnosis][simulation][size]") {
@@ -386,14 +415,14 @@ TEST_CASE("diagnose names a planted size-dependent weakening fitted on two sizes
   ugm::SynthSpec truth = ugm::default_synth_spec(8);
   truth.parameters.weakening = "size-dependent";
   truth.parameters.set("beta", -2.0);
-  const auto [large, small, held, fit, spec] = two_size_case(dir, truth);
+  const auto [large, small, held, fit, spec] = joint_case(dir, truth, two_sizes);
   CHECK(fit.parameters.value("E_GPa") > 45.0);  // the stiffer small fragments read as a stiffer E
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {large, small, held}, spec);
   INFO(d.verdict.text);
   const ugm::CandidateConfirmation& cause = the_only_cause(d, "weakening size-dependent: beta", "beta", -2.0);
   CHECK(cause.high < 0.0);  // the base model's beta = 0 is ruled out
   CHECK(cause.fit.best.weakening == "size-dependent");
-  judged_on_the_held_out_load(d, cause);
+  judged_on_the_held_out_experiment(d, cause, two_sizes);
 }
 
 TEST_CASE("with several calibration experiments and none held out, diagnose leaves each out in turn, both models refitted on the other", "[diagnosis][simulation]") {
@@ -407,8 +436,7 @@ TEST_CASE("with several calibration experiments and none held out, diagnose leav
   ugm::SynthSpec truth = ugm::default_synth_spec(4);
   truth.parameters.instrument = "miscalibrated";
   truth.parameters.set("seating_offset_mm", 0.3);
-  PlantedCase c = planted_case(dir, truth);
-  c.fit = base_fit(dir, {c.spheres, c.graded}, c.spec.run);
+  PlantedCase c = planted_case(dir, truth, ugm::test::fixtures, BaseFitOn::both);
   c.spec.refit_max_evals = 0;
   // The offset alone is screened (an instrument candidate costs no run): what this test is about is
   // the leaving out; the screening over every candidate is the other tests'. (With every candidate
