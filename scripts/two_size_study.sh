@@ -14,7 +14,9 @@
 #        writes OUT_DIR/{fit.txt,diagnose.txt} and the fit and diagnosis files; prints the verdict.
 #        Cost at the defaults (K = 4, 4 repetitions): about 580 runs, 8 minutes on 2 cores (ugmcalib
 #        e20f7c8); LARGE_MM=14 LARGE_MASS_G=250 SMALL_MM=8 with a held-out experiment: about 400 runs,
-#        1.6 minutes (733a5cb).
+#        1.6 minutes (733a5cb). One size at two heights, for the wall's friction: LARGE_MM=10
+#        SMALL_MM=10 LARGE_MASS_G=250 HELD_OUT=large:32 REPETITIONS=8 ... OUT 8 --mu-wall 0.1 (about 630
+#        runs by diagnose; 15 minutes beside a test suite, results/diagnosis-power-study.md).
 # environment: UGMCALIB (default build/apps/ugmcalib); LARGE_MM (10); SMALL_MM (7); LARGE_MASS_G and
 #        SMALL_MASS_G (mini_crush's 139); HELD_OUT (empty; 'graded': tests/experiments/mini_graded at
 #        PMAX_KN; 'large:KN' or 'small:KN': that size's experiment loaded to KN, id mini_large_held or
