@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include "calib/diagnosis.hpp"
 #include "calib/synthetic_lab.hpp"
@@ -51,15 +52,23 @@ ugm::FitRecord base_fit(const fs::path& dir, const std::vector<ugm::Experiment>&
   return ugm::fit_record_from_file(dir / "fit.json");
 }
 
+// The experiment.json of folder `from`, changed by `edit`, written into folder `to` (created).
+void write_edited_definition(const fs::path& from, const fs::path& to, const std::function<void(nlohmann::ordered_json&)>& edit) {
+  std::ifstream in(from / "experiment.json");
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+  edit(j);
+  fs::create_directories(to);
+  std::ofstream(to / "experiment.json") << j.dump(2);
+}
+
 // The dataset as someone else might send it: the same measurements, no provenance.
 fs::path without_provenance(const fs::path& dataset, const fs::path& out) {
   fs::create_directories(out);
   for (const auto& f : fs::directory_iterator(dataset)) fs::copy_file(f.path(), out / f.path().filename(), fs::copy_options::overwrite_existing);
-  std::ifstream in(dataset / "experiment.json");
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
-  REQUIRE(j.contains("provenance"));
-  j.erase("provenance");
-  std::ofstream(out / "experiment.json") << j.dump(2);
+  write_edited_definition(dataset, out, [](nlohmann::ordered_json& j) {
+    REQUIRE(j.contains("provenance"));
+    j.erase("provenance");
+  });
   return out;
 }
 
@@ -83,7 +92,8 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::pa
   run.cache_dir = shared_cache();
   run.target_inertial_number = truth.run.target_inertial_number;
   // The base model: the record read as it is.
-  const std::vector<ugm::Experiment> fitted = fit_on == BaseFitOn::both ? std::vector<ugm::Experiment>{c.spheres, c.graded} : std::vector<ugm::Experiment>{c.spheres};
+  std::vector<ugm::Experiment> fitted{c.spheres};
+  if (fit_on == BaseFitOn::both) fitted.push_back(c.graded);
   c.fit = base_fit(dir, fitted, run, static_cast<int>(truth.packing_seeds.size()));
   c.spec.run = run;
   c.spec.refit_max_evals = 10;
@@ -92,13 +102,8 @@ PlantedCase planted_case(const fs::path& dir, ugm::SynthSpec truth, const fs::pa
 
 // Copies of both mini fixtures loaded to another Pmax (a design with more fracture).
 fs::path fixtures_loaded_to(const fs::path& dir, double pmax_kN) {
-  for (const char* id : {"mini_graded", "mini_crush"}) {
-    fs::create_directories(dir / id);
-    std::ifstream in(ugm::test::fixtures / id / "experiment.json");
-    nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
-    j["test"]["pmax_kN"] = pmax_kN;
-    std::ofstream(dir / id / "experiment.json") << j.dump(2);
-  }
+  for (const char* id : {"mini_graded", "mini_crush"})
+    write_edited_definition(ugm::test::fixtures / id, dir / id, [&](nlohmann::ordered_json& j) { j["test"]["pmax_kN"] = pmax_kN; });
   return dir;
 }
 
@@ -324,14 +329,12 @@ struct JointCase {
 };
 JointCase joint_case(const fs::path& dir, ugm::SynthSpec truth, const JointDesign& design) {
   const auto copy = [&](const SpecimenDesign& s) {
-    std::ifstream in(ugm::test::fixtures / "mini_crush" / "experiment.json");
-    nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
-    j["id"] = s.id;
-    j["specimen"]["dem"]["diameter_mm"] = s.diameter_mm;
-    j["specimen"]["mass_g"] = s.mass_g;
-    j["test"]["pmax_kN"] = s.pmax_kN;
-    fs::create_directories(dir / "fixtures" / s.id);
-    std::ofstream(dir / "fixtures" / s.id / "experiment.json") << j.dump(2);
+    write_edited_definition(ugm::test::fixtures / "mini_crush", dir / "fixtures" / s.id, [&](nlohmann::ordered_json& j) {
+      j["id"] = s.id;
+      j["specimen"]["dem"]["diameter_mm"] = s.diameter_mm;
+      j["specimen"]["mass_g"] = s.mass_g;
+      j["test"]["pmax_kN"] = s.pmax_kN;
+    });
     return ugm::load_experiment((dir / "fixtures" / s.id).string());
   };
   truth.parameters.set("sigma_w_MPa", 200.0);
