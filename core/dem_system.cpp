@@ -256,8 +256,9 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
     return {h.normal_force_N * normal + h.tangential_force_N, h.normal_force_N, contact.breaks};
   }
   const NormalLaw& law = wall_laws_[i];
-  const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m});
+  const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m, contact.permanent_overlap_m, contact.permanent_for_kp});
   contact.max_overlap_m = n.history.max_overlap_m;
+  contact.permanent_overlap_m = n.history.permanent_overlap_m, contact.permanent_for_kp = n.history.permanent_for_kp;
   contact.normal_force_N = n.force_N;
   const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
   const TangentialResponse t =
@@ -324,8 +325,9 @@ int DemSystem::pair_forces(double dt_s) {
         c.normal_force_N = normal_force = hr.normal_force_N;
         pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
       } else {
-        const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m});
+        const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m, c.permanent_overlap_m, c.permanent_for_kp});
         c.max_overlap_m = nr.history.max_overlap_m;
+        c.permanent_overlap_m = nr.history.permanent_overlap_m, c.permanent_for_kp = nr.history.permanent_for_kp;
         c.normal_force_N = normal_force = nr.force_N;
         const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
         const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,

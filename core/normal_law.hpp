@@ -29,6 +29,14 @@ struct NormalLawConstants {
 // new law at once, with no stale force to reconcile.
 struct NormalHistory {
   double max_overlap_m = 0.0;  // h_max
+  // h_p of h_max, kept from the first step off the loading curve (NAN: not yet) with the kp it was
+  // derived under: a cache, not state. Why: h_p takes a cube root, and a contact off its loading
+  // curve (most of them, by a hair, in a quasi-static test) took it every step: a quarter of a
+  // step's time went to cbrt (perf, the wall-friction test, 2026-12-24). A changed law (the
+  // modulus after fracture) has another kp and derives it anew; the value is the same expression
+  // either way, so results are bit for bit those without the cache.
+  double permanent_overlap_m = NAN;
+  double permanent_for_kp = 0.0;
 };
 
 struct NormalResponse {
@@ -123,7 +131,11 @@ inline NormalResponse NormalLaw::evaluate(double overlap_m, NormalHistory histor
     const double force = plastic_onset_force_N_ + plastic_slope_N_per_m_ * (overlap_m - plastic_overlap_m_);  // eq. 10
     return {force, plastic_slope_N_per_m_, reached, true, off_hertz(force)};
   }
-  const double permanent = permanent_overlap(history.max_overlap_m);
+  if (!(history.permanent_for_kp == kp_)) {  // NAN or another law's: derive it
+    history.permanent_overlap_m = permanent_overlap(history.max_overlap_m);
+    history.permanent_for_kp = kp_;
+  }
+  const double permanent = history.permanent_overlap_m;
   if (permanent <= 0.0) {
     // Only inside the asperity regime: the contact is reversible and follows the loading line.
     const double force = loading_force(overlap_m);
