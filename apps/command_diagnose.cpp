@@ -94,6 +94,31 @@ void draw_held_out(const CandidateConfirmation& c, const std::filesystem::path& 
   draw(f, dir);
 }
 
+// A profiled candidate's chi2 over its grid, the 95 % threshold above the best and the interval.
+void draw_profile(const CandidateConfirmation& c, const std::filesystem::path& dir, const std::string& stem) {
+  GnuplotFigure f;
+  f.name = stem + "_profile_" + c.candidate.parameter;
+  if (!is_safe_file_stem(f.name) || !c.profile) return;
+  double best_chi2 = NAN;
+  f.csv = c.candidate.parameter + ",chi2\n";
+  for (const ParameterProfile::Row& r : c.profile->rows) {
+    if (!r.failed.empty()) continue;  // not evaluated: no point to draw
+    f.csv += fixed(r.value, 6) + "," + fixed(r.chi2, 6) + "\n";
+    if (r.value == c.profile->best) best_chi2 = r.chi2;
+  }
+  if (!std::isfinite(best_chi2)) return;
+  const std::string threshold = fixed(best_chi2 + profile_chi2_95, 6);
+  f.script_body = "set title " + gnuplot_string("profile of " + c.candidate.label() + " on the calibration set: 95 % [" + fixed(c.profile->low, 3) +
+                                                ", " + fixed(c.profile->high, 3) + "]") + " noenhanced font 'Sans,9'\n"
+                  "set xlabel " + gnuplot_string(c.candidate.parameter) + " noenhanced\nset ylabel 'chi2, the base parameters stepped at each value'\n"
+                  "set key top left\nset yrange [0:*]\n"
+                  "set arrow from " + fixed(c.profile->low, 6) + ", graph 0 to " + fixed(c.profile->low, 6) + ", graph 1 nohead dt 3 lc rgb '#30a050'\n"
+                  "set arrow from " + fixed(c.profile->high, 6) + ", graph 0 to " + fixed(c.profile->high, 6) + ", graph 1 nohead dt 3 lc rgb '#30a050'\n"
+                  "plot " + gnuplot_string(f.name + ".csv") + " using 1:2 with linespoints pt 7 lc rgb '#4070b0' title 'chi2', " + threshold +
+                  " with lines dt 2 lc rgb '#c03030' title 'best + 3.84'\n";
+  draw(f, dir);
+}
+
 std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, const DiagnosisPlan& plan) {
   std::ostringstream md;
   md << "# Diagnosis of " << head["params"].get<std::string>() << "\n\n";
@@ -174,10 +199,11 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
        << fixed(c.high, 4) << "] (" << c.interval_method << "); extended fit objective " << fixed(c.fit.json.value("objective", 0.0))
        << " over " << c.fit.json.value("dem_runs", 0) << " runs.\n\n";
     if (c.profile) {
-      md << "Its profile on the calibration set (chi2 after the base parameters' Gauss-Newton step at each count; within "
+      md << "Its profile on the calibration set (chi2 after the base parameters' Gauss-Newton step at each value; within "
          << fixed(profile_chi2_95) << " of the best: the interval):\n\n| " << c.candidate.parameter << " | chi2 |\n|---|---|\n";
-      for (const CountProfile::Row& r : c.profile->rows)
-        md << "| " << r.count << " | " << (r.failed.empty() ? fixed(r.chi2) : "not evaluated: " + r.failed) << (r.count == c.profile->best ? " (best)" : "") << " |\n";
+      for (const ParameterProfile::Row& r : c.profile->rows)
+        md << "| " << number_text(r.value) << " | " << (r.failed.empty() ? fixed(r.chi2) : "not evaluated: " + r.failed) << (r.value == c.profile->best ? " (best)" : "")
+           << " |\n";
       md << "\n";
     }
     if (c.held_out.empty()) {
@@ -200,8 +226,10 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "analyses (a fragment rule shows nowhere else); the held-out misfit is the signature's chi2 summed over its groups, without "
         "parameter uncertainty on either side.\n"
      << "- An instrument candidate is searched with the base parameters, the record read again at each point (no run of its own); a "
-        "whole-number candidate (max_fractures) is estimated by its profile over the counts (the base parameters stepped at each "
-        "count on the calibration set; the interval: every count within the 95 % likelihood-ratio threshold of the best).\n"
+        "whole-number candidate (max_fractures) is estimated by its profile over the counts, and the wall's friction (mu_wall, which "
+        "trades with E along a curved valley) by its profile over 7 values of its search range and the base value, the extended fit "
+        "searched from the best (at each value the base parameters stepped on the calibration set; the interval: where chi2 is within "
+        "the 95 % likelihood-ratio threshold of the best, a continuous one's ends interpolated linearly).\n"
      << "- With several calibration experiments and none held out, each is left out in turn: the base and the extended model are "
         "both refitted on the others (each from one Gauss-Newton step on their rows) and predict it. Where experiments are held out, "
         "they alone judge: a parameter that only the calibration experiments together identify cannot be predicted from one of them.\n"
@@ -280,8 +308,10 @@ void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* far
     write_file_atomically(dir / (stem + ".md"), markdown(d, head, plan));
     for (const MisfitSignature& s : d.signatures) draw_signature(s, dir, stem);
     draw_screening(d, dir, stem);
-    for (const CandidateConfirmation& c : d.confirmations)
+    for (const CandidateConfirmation& c : d.confirmations) {
       if (!c.held_out.empty()) draw_held_out(c, dir, stem);
+      draw_profile(c, dir, stem);
+    }
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", std::string("results not written: ") + error.what()}});
     throw;

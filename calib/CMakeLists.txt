@@ -24,7 +24,7 @@ add_library(ugm_calib
   candidate_screening.cpp
   held_out_misfit.cpp
   diagnosis_verdict.cpp
-  count_profile.cpp
+  parameter_profile.cpp
   diagnosis.cpp
   calibration.cpp
   paper_procedure.cpp

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "calib/count_profile.hpp"
+#include "calib/parameter_profile.hpp"
 #include "calib/instrument_reading.hpp"
 #include "calib/joint_objective.hpp"
 #include "calib/run_database.hpp"
@@ -188,13 +188,17 @@ DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, con
   const int calibration_experiments = static_cast<int>(fit.experiments.size());
   const int per_experiment = (spec.refit_max_evals + 1 + 2 * static_cast<int>(fit.fitted.size() + 1)) * K;
   plan.extended_fit_runs_at_most = per_experiment * calibration_experiments;
-  // A count's profile: K runs per calibration experiment at each count above the base.
-  int profiled_counts = 0;
+  // A profile: K runs per calibration experiment at each grid value and step, but the base value's
+  // first (the fit's runs).
+  int profiled_points = 0;
   for (const Candidate& c : chosen_candidates(fit, spec))
-    if (is_whole_number_parameter(c.parameter))
-      if (const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter))
-        profiled_counts = std::max(profiled_counts, static_cast<int>(d->search_upper - fit.parameters.value(c.parameter)));
-  plan.extended_fit_runs_at_most += profiled_counts * K * calibration_experiments;
+    if (is_profiled_parameter(c.parameter))
+      if (const ParameterDeclaration* d = builtin_model_registry().find_parameter(c.parameter)) {
+        const double base = fit.parameters.value(c.parameter);
+        const std::size_t values = profile_grid(base, d->search_lower, d->search_upper, is_whole_number_parameter(c.parameter)).size();
+        profiled_points = std::max(profiled_points, static_cast<int>(values) * profile_steps - 1);
+      }
+  plan.extended_fit_runs_at_most += profiled_points * K * calibration_experiments;
   // Leaving each calibration experiment out (only with nothing held out): two refits on the others
   // and two predictions of it.
   if (leaves_calibration_out(calibration_experiments, static_cast<int>(experiments.size())))
@@ -212,7 +216,7 @@ nlohmann::ordered_json CandidateConfirmation::to_json() const {
           {"value", value},
           {"ci95", {low, high}},
           {"interval_method", interval_method},
-          {"count_profile", profile ? profile->to_json() : nlohmann::ordered_json(nullptr)},
+          {"profile", profile ? profile->to_json() : nlohmann::ordered_json(nullptr)},
           {"extended_fit_objective", fit.json.value("objective", 0.0)},
           {"extended_fit_chi2_per_dof", fit.json.value("chi2_per_dof", 0.0)},
           {"extended_fit_runs", fit.json.value("dem_runs", 0)},
@@ -402,29 +406,39 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     fs.parallel_seeds = spec.parallel_seeds;
     fs.max_evals = spec.refit_max_evals;
     fs.jacobian_step_relative = spec.jacobian_step_relative;
-    if (is_whole_number_parameter(c.parameter)) {
-      // A count cannot be searched continuously, and one linear step from the base undershoots a
-      // saturating effect: its profile over the counts on the calibration set (count_profile.hpp),
-      // then the base parameters refitted at the best count. (Until 2026-12-23 the count the step
-      // rounded to, its interval the linear one widened to whole numbers: [1, 3] for a planted 5.)
-      say("profiling " + c.parameter + " over the counts " + number_text(base_value) + "-" + number_text(d->search_upper) + " on the calibration set");
+    const bool whole_number = is_whole_number_parameter(c.parameter);
+    if (is_profiled_parameter(c.parameter)) {
+      // One linear step from the base undershoots a saturating effect (a count) and stops short on a
+      // curved valley (mu_wall with E): the parameter's profile on the calibration set
+      // (parameter_profile.hpp), then the refit from its best value. (Until 2026-12-23 a count was
+      // the step's rounding, its interval the linear one widened: [1, 3] for a planted 5; until
+      // 2026-12-24 mu_wall was stepped and searched: 0.49 [0.37, 0.60] for a planted 0.1.)
+      const std::vector<double> grid = profile_grid(base_value, d->search_lower, d->search_upper, whole_number);
+      say("profiling " + c.parameter + " over " + std::to_string(grid.size()) + " values " + number_text(grid.front()) + "-" + number_text(grid.back()) +
+          " on the calibration set");
       try {
         if (!calibration_objective) {
           calibration_objective.emplace(database, calibration, objective_spec, fit.parameters, K, spec.run, spec.parallel_seeds);
           calibration_objective->evaluate(fit.parameters, landed, /*pool_seed_scatter=*/true);
         }
-        conf.profile = profile_count(*calibration_objective, with_candidate_variant(fit.parameters, c), c.parameter,
-                                     static_cast<int>(d->search_upper), fit.fitted, out.screening.base_directions(calibration_row_set, Eigen::all), landed);
+        conf.profile = profile_parameter(*calibration_objective, with_candidate_variant(fit.parameters, c), c.parameter, grid, fit.fitted,
+                                         out.screening.base_directions(calibration_row_set, Eigen::all), landed);
       } catch (const std::runtime_error& failed) {
         not_judged(failed.what());
         continue;
       }
-      for (const CountProfile::Row& r : conf.profile->rows)
-        say("  " + c.parameter + " = " + std::to_string(r.count) + ": chi2 " + (r.failed.empty() ? number_text(std::round(r.chi2 * 100) / 100) : "not evaluated (" + r.failed + ")"));
+      for (const ParameterProfile::Row& r : conf.profile->rows)
+        say("  " + c.parameter + " = " + number_text(r.value) + ": chi2 " + (r.failed.empty() ? number_text(std::round(r.chi2 * 100) / 100) : "not evaluated (" + r.failed + ")"));
       start = conf.profile->start;
       conf.value = conf.profile->best;
       conf.low = conf.profile->low, conf.high = conf.profile->high;
-      conf.interval_method = "a whole number: its profile over the counts on the calibration set (at each, the base parameters' Gauss-Newton step), the counts within chi2 3.84 of the best; the base parameters refitted at the best";
+      if (whole_number) {
+        // A count cannot be searched continuously: the base parameters are refitted at the best.
+        conf.interval_method = "a whole number: its profile over the counts on the calibration set (at each, the base parameters' Gauss-Newton step), the counts within chi2 3.84 of the best; the base parameters refitted at the best";
+      } else {
+        fs.fit.push_back(c.parameter);
+        conf.interval_method = "its profile on the calibration set (at each grid value, the base parameters' Gauss-Newton step), where chi2 is within 3.84 of the best; the extended fit searched from the best grid value";
+      }
     } else {
       // Searched with the base parameters. An instrument's parameter too: each point reads the record
       // its own way (no run of its own). Until 2026-12-22 an instrument's step value stood and only
@@ -453,7 +467,12 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       if (candidate_searched) {
         const auto& row = conf.fit.json["parameters"][c.parameter];
         conf.value = row["value"].get<double>();
-        if (row["ci95"].is_array()) {
+        if (conf.profile) {
+          // The profile's interval stands (the linearised one is too narrow along a curved valley);
+          // where the search went beyond it, the profile's steps were off there, and the interval
+          // is widened to hold the searched value.
+          conf.low = std::min(conf.low, conf.value), conf.high = std::max(conf.high, conf.value);
+        } else if (row["ci95"].is_array()) {
           conf.low = row["ci95"][0].get<double>(), conf.high = row["ci95"][1].get<double>();
         } else {
           conf.low = d->search_lower, conf.high = d->search_upper;

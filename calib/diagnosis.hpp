@@ -17,7 +17,7 @@
 
 #include "calib/calibration.hpp"
 #include "calib/candidate_screening.hpp"
-#include "calib/count_profile.hpp"
+#include "calib/parameter_profile.hpp"
 #include "calib/diagnosis_verdict.hpp"
 #include "calib/held_out_misfit.hpp"
 #include "calib/misfit_signature.hpp"
@@ -60,7 +60,7 @@ struct CandidateConfirmation {
   FitResult fit;                         // the extended fit on the calibration set
   double value = 0.0, low = 0.0, high = 0.0;  // the candidate's parameter and its 95 % interval
   std::string interval_method;
-  std::optional<CountProfile> profile;   // a whole-number candidate's profile over the counts
+  std::optional<ParameterProfile> profile;  // a profiled candidate's profile on the calibration set (parameter_profile.hpp)
   std::vector<HeldOutComparison> held_out;
   double chi2_gain = 0.0, gain_low = 0.0, gain_high = 0.0;  // summed over the held-out experiments
   bool predicts_better() const;          // diagnosis_verdict.hpp's rule

@@ -1,68 +1,150 @@
-#include "calib/count_profile.hpp"
+#include "calib/parameter_profile.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "calib/calibration.hpp"
+#include "calib/candidate_screening.hpp"
 
 namespace ugm {
 
-nlohmann::ordered_json CountProfile::to_json() const {
+bool is_profiled_parameter(const std::string& name) { return name == "max_fractures" || name == "mu_wall"; }
+
+std::vector<double> profile_grid(double base, double lower, double upper, bool whole_number) {
+  if (!(lower <= base && base <= upper)) throw std::invalid_argument("profile grid: the base value lies outside its range");
+  std::vector<double> values;
+  if (whole_number) {
+    for (long count = std::lround(base); count <= std::lround(upper); ++count) values.push_back(static_cast<double>(count));
+    return values;
+  }
+  constexpr int intervals = 6;
+  for (int k = 0; k <= intervals; ++k) values.push_back(lower + (upper - lower) * k / intervals);
+  // The base value's runs are the fit's own: it costs nothing and anchors the profile at the base.
+  if (std::none_of(values.begin(), values.end(), [&](double v) { return std::abs(v - base) <= 1e-12 * (upper - lower); })) values.push_back(base);
+  std::sort(values.begin(), values.end());
+  return values;
+}
+
+ProfileInterval profile_interval(const std::vector<double>& values, const std::vector<double>& chi2, bool whole_number, double threshold) {
+  if (values.size() != chi2.size() || values.empty()) throw std::logic_error("profile interval: as many chi2 as values expected");
+  ProfileInterval out;
+  out.best = values.size();
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (std::isfinite(chi2[k]) && (out.best == values.size() || chi2[k] < chi2[out.best])) out.best = k;
+  if (out.best == values.size()) throw std::runtime_error("profile: no value could be evaluated");
+  const double limit = chi2[out.best] + threshold;
+  auto inside = [&](std::size_t k) { return !std::isfinite(chi2[k]) || chi2[k] <= limit; };
+  if (whole_number) {
+    out.low = out.high = values[out.best];
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (inside(k)) out.low = std::min(out.low, values[k]), out.high = std::max(out.high, values[k]);
+    return out;
+  }
+  // From the best outwards to the first value outside; the crossing between it and the last one
+  // inside that has a chi2, linear in chi2.
+  auto crossing = [&](std::size_t outside, std::size_t last_finite_inside) {
+    const double t = (limit - chi2[last_finite_inside]) / (chi2[outside] - chi2[last_finite_inside]);
+    return values[last_finite_inside] + t * (values[outside] - values[last_finite_inside]);
+  };
+  // A value not evaluated stays inside, however the crossing from the last finite one falls.
+  out.low = values.front();
+  for (std::size_t k = out.best, finite = out.best, last = out.best; k-- > 0;) {
+    if (inside(k)) {
+      last = k;
+      if (std::isfinite(chi2[k])) finite = k;
+      continue;
+    }
+    out.low = std::min(crossing(k, finite), values[last]);
+    break;
+  }
+  out.high = values.back();
+  for (std::size_t k = out.best + 1, finite = out.best, last = out.best; k < values.size(); ++k) {
+    if (inside(k)) {
+      last = k;
+      if (std::isfinite(chi2[k])) finite = k;
+      continue;
+    }
+    out.high = std::max(crossing(k, finite), values[last]);
+    break;
+  }
+  return out;
+}
+
+nlohmann::ordered_json ParameterProfile::to_json() const {
   nlohmann::ordered_json rows_json = nlohmann::ordered_json::array();
   for (const Row& r : rows) {
-    nlohmann::ordered_json row = {{"count", r.count}, {"chi2", std::isfinite(r.chi2) ? nlohmann::ordered_json(r.chi2) : nlohmann::ordered_json(nullptr)}};
+    nlohmann::ordered_json row = {{"value", r.value}, {"chi2", std::isfinite(r.chi2) ? nlohmann::ordered_json(r.chi2) : nlohmann::ordered_json(nullptr)}};
     if (!r.failed.empty()) row["failed"] = r.failed;
     rows_json.push_back(row);
   }
-  return {{"parameter", parameter}, {"best", best}, {"ci95", {low, high}}, {"chi2_threshold", profile_chi2_95}, {"rows", rows_json}};
+  return {{"parameter", parameter}, {"whole_number", whole_number}, {"best", best},  {"ci95", {low, high}},
+          {"chi2_threshold", profile_chi2_95}, {"rows", rows_json}};
 }
 
-CountProfile profile_count(JointObjective& calibration, const ModelParameters& at_base, const std::string& parameter, int highest,
-                           const std::vector<std::string>& fitted, const Eigen::MatrixXd& J,
-                           const std::function<void(const SeedRuns&)>& landed) {
+ParameterProfile profile_parameter(JointObjective& calibration, const ModelParameters& at_base, const std::string& parameter,
+                                   const std::vector<double>& values, const std::vector<std::string>& fitted, const Eigen::MatrixXd& J,
+                                   const std::function<void(const SeedRuns&)>& landed) {
   if (J.cols() != static_cast<Eigen::Index>(fitted.size()))
-    throw std::logic_error("count profile: " + std::to_string(J.cols()) + " base directions for " + std::to_string(fitted.size()) + " fitted parameters");
-  CountProfile out;
+    throw std::logic_error("profile: " + std::to_string(J.cols()) + " base directions for " + std::to_string(fitted.size()) + " fitted parameters");
+  ParameterProfile out;
   out.parameter = parameter;
-  const int base = static_cast<int>(std::lround(at_base.value(parameter)));
+  out.whole_number = is_whole_number_parameter(parameter);
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> least_squares(J);
   std::vector<Eigen::VectorXd> steps;
-  for (int count = base; count <= highest; ++count) {
-    ModelParameters p = at_base;
-    p.set(parameter, count);
-    CountProfile::Row row{count, NAN, ""};
+  std::vector<double> chi2;
+  auto stepped = [&](ModelParameters p, const Eigen::VectorXd& delta) {
+    for (std::size_t i = 0; i < fitted.size(); ++i) {
+      const Bounds b = default_bounds(fitted[i]);
+      p.set(fitted[i], std::clamp(at_base.value(fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
+    }
+    return p;
+  };
+  auto residuals_at = [&](const ModelParameters& p) {
+    const Residuals& r = calibration.evaluate(p, landed).residuals;
+    const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size()));
+    if (v.size() != J.rows())
+      throw std::logic_error("profile: " + std::to_string(v.size()) + " residuals for a Jacobian of " + std::to_string(J.rows()) + " rows");
+    return v;
+  };
+  for (double value : values) {
+    ModelParameters at_value = at_base;
+    at_value.set(parameter, value);
+    ParameterProfile::Row row{value, NAN, ""};
     try {
-      const Residuals& r = calibration.evaluate(p, landed).residuals;
-      const Eigen::VectorXd values = Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size()));
-      if (values.size() != J.rows())
-        throw std::logic_error("count profile: " + std::to_string(values.size()) + " residuals for a Jacobian of " + std::to_string(J.rows()) + " rows");
-      // The base parameters' Gauss-Newton step at this count: r + J delta = 0 in least squares.
-      const Eigen::VectorXd delta = least_squares.solve(-values);
-      row.chi2 = (values + J * delta).squaredNorm();
+      // The base parameters' Gauss-Newton steps at this value, r + J delta = 0 in least squares,
+      // each from the residuals where the last one led (a chord iteration: the screening's J
+      // throughout). The chi2 is the last step's prediction.
+      Eigen::VectorXd delta = Eigen::VectorXd::Zero(J.cols());
+      Eigen::VectorXd residuals = residuals_at(at_value);
+      for (int step = 1;; ++step) {
+        const Eigen::VectorXd move = least_squares.solve(-residuals);
+        delta += move;
+        if (step == profile_steps) {
+          row.chi2 = (residuals + J * move).squaredNorm();
+          break;
+        }
+        residuals = residuals_at(stepped(at_value, delta));
+      }
       steps.push_back(delta);
     } catch (const std::runtime_error& failed) {
       row.failed = failed.what();
       steps.push_back(Eigen::VectorXd());
     }
+    chi2.push_back(row.chi2);
     out.rows.push_back(row);
   }
-  std::size_t best = out.rows.size();
-  for (std::size_t k = 0; k < out.rows.size(); ++k)
-    if (std::isfinite(out.rows[k].chi2) && (best == out.rows.size() || out.rows[k].chi2 < out.rows[best].chi2)) best = k;
-  if (best == out.rows.size()) throw std::runtime_error("count profile of " + parameter + ": no count could be evaluated (" + out.rows.front().failed + ")");
-  out.best = out.rows[best].count;
-  out.low = out.high = out.best;
-  // The interval: every count within the threshold, and a count that could not be evaluated counts
-  // as inside (it cannot be ruled out).
-  for (const CountProfile::Row& r : out.rows)
-    if (!std::isfinite(r.chi2) || r.chi2 - out.rows[best].chi2 <= profile_chi2_95) out.low = std::min(out.low, r.count), out.high = std::max(out.high, r.count);
+  ProfileInterval interval;
+  try {
+    interval = profile_interval(values, chi2, out.whole_number);
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error("profile of " + parameter + ": no value could be evaluated (" + out.rows.front().failed + ")");
+  }
+  out.best = values[interval.best];
+  out.low = interval.low, out.high = interval.high;
   out.start = at_base;
   out.start.set(parameter, out.best);
-  for (std::size_t i = 0; i < fitted.size(); ++i) {
-    const Bounds b = default_bounds(fitted[i]);
-    out.start.set(fitted[i], std::clamp(at_base.value(fitted[i]) + steps[best](static_cast<Eigen::Index>(i)), b.lower, b.upper));
-  }
+  out.start = stepped(out.start, steps[interval.best]);
   return out;
 }
 

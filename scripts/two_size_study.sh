@@ -16,11 +16,14 @@
 #        e20f7c8); LARGE_MM=14 LARGE_MASS_G=250 SMALL_MM=8 with a held-out experiment: about 400 runs,
 #        1.6 minutes (733a5cb). One size at two heights, for the wall's friction: LARGE_MM=10
 #        SMALL_MM=10 LARGE_MASS_G=250 HELD_OUT=large:32 REPETITIONS=8 ... OUT 8 --mu-wall 0.1 (about 630
-#        runs by diagnose; 15 minutes beside a test suite, results/diagnosis-power-study.md).
+#        runs by diagnose; 15 minutes beside a test suite, results/diagnosis-power-study.md); judged on a
+#        taller specimen instead, as the planted test is: HELD_OUT=tall:400:200 (about 970 runs in all,
+#        9 minutes).
 # environment: UGMCALIB (default build/apps/ugmcalib); LARGE_MM (10); SMALL_MM (7); LARGE_MASS_G and
 #        SMALL_MASS_G (mini_crush's 139); HELD_OUT (empty; 'graded': tests/experiments/mini_graded at
 #        PMAX_KN; 'large:KN' or 'small:KN': that size's experiment loaded to KN, id mini_large_held or
-#        mini_small_held),
+#        mini_small_held); 'tall:MASS_G:MOULD_MM': the large spheres' copy of MASS_G in a mould MOULD_MM
+#        high, at PMAX_KN, id mini_tall_held),
 #        synthesised the same way and held out of the fit, so that it judges the candidates instead
 #        of leaving each size out in turn; PMAX_KN (24);
 #        TARGET_INERTIAL_NUMBER (2.75e-4); REPETITIONS (4).
@@ -63,8 +66,17 @@ if [ -n "${HELD_OUT:-}" ]; then
     sed -E -e 's/"pmax_kN": *[0-9.eE+-]+/"pmax_kN": '"$load"'/' -e 's/"id": *"'"$from"'"/"id": "'"$held"'"/' \
       "$out/fixtures/$from/experiment.json" > "$out/fixtures/$held/experiment.json"
     grep -q '"id": "'"$held"'"' "$out/fixtures/$held/experiment.json" || { echo "$0: could not make $held" >&2; exit 2; }
+  elif [[ $HELD_OUT =~ ^tall:([0-9]+(\.[0-9]+)?):([0-9]+(\.[0-9]+)?)$ ]]; then
+    # The large spheres' copy, taller: MASS_G in a mould MOULD_MM high, loaded to PMAX_KN.
+    mass=${BASH_REMATCH[1]} mould=${BASH_REMATCH[3]}
+    held=mini_tall_held
+    mkdir -p "$out/fixtures/$held"
+    sed -E -e 's/"mass_g": *[0-9.]+/"mass_g": '"$mass"'/' -e 's/"height_mm": *[0-9.]+/"height_mm": '"$mould"'/' -e 's/"id": *"mini_crush"/"id": "'"$held"'"/' \
+      "$out/fixtures/mini_crush/experiment.json" > "$out/fixtures/$held/experiment.json"
+    grep -q '"id": "'"$held"'"' "$out/fixtures/$held/experiment.json" && grep -q "\"height_mm\": $mould" "$out/fixtures/$held/experiment.json" ||
+      { echo "$0: could not make $held" >&2; exit 2; }
   else
-    echo "$0: HELD_OUT: empty, 'graded', 'large:KN' or 'small:KN', not '$HELD_OUT'" >&2; exit 2
+    echo "$0: HELD_OUT: empty, 'graded', 'large:KN', 'small:KN' or 'tall:MASS_G:MOULD_MM', not '$HELD_OUT'" >&2; exit 2
   fi
 fi
 cache="$out/cache"

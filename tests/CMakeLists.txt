@@ -18,7 +18,15 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp PROPERTIES
 set(test_environment "OMP_NUM_THREADS=1")
 # --warn NoTests: a name CTest cannot pass through whole (a ";" splits it) matches no test case and
 # fails instead of passing with nothing run.
-catch_discover_tests(ugm_unit_tests EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${test_environment}")
+# COST: the test command runs two tests at once (ctest -j2), and CTest starts the costliest first.
+# A clean clone has no timings of its own, so the long simulations (the planted-effect diagnoses,
+# 1-5 minutes each, then the [slow] fits) say so here; otherwise the last of them to start ran alone
+# at the end while the other core idled. The three specs split the cases without overlap.
+catch_discover_tests(ugm_unit_tests TEST_SPEC "[diagnosis][simulation]" EXTRA_ARGS --warn NoTests
+                     PROPERTIES ENVIRONMENT "${test_environment}" COST 1000)
+catch_discover_tests(ugm_unit_tests TEST_SPEC "[slow]" EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${test_environment}" COST 100)
+catch_discover_tests(ugm_unit_tests TEST_SPEC "~[slow]~[diagnosis],~[slow]~[simulation]" EXTRA_ARGS --warn NoTests
+                     PROPERTIES ENVIRONMENT "${test_environment}")
 
 # The command line, as a user meets it.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
@@ -288,6 +296,14 @@ add_test(NAME cli.report_reproduction_rejects_fit_of_absent_experiment
   COMMAND ${expect} 1 "fitted on '.*', which is not among the report's experiments" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/fit_handmade.json --experiment ${CMAKE_SOURCE_DIR}/experiments/single_20kN --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
 add_test(NAME cli.report_reproduction_rejects_other_model
   COMMAND ${expect} 1 "other_model.json.*another model" ${cli} report reproduction --params ${CMAKE_CURRENT_SOURCE_DIR}/experiments/other_model.json --experiment ${handmade} --db ${CMAKE_CURRENT_BINARY_DIR}/report_bad.sqlite)
+
+# The test command runs two tests at once (ctest -j2, README's "Two commands"). These kill a process
+# at a moment they poll for, or race two processes against each other: they run alone, so that a
+# neighbour's load cannot move the moment.
+set_tests_properties(db.concurrent db.sigkill db.first_use_race fit.resume PROPERTIES RUN_SERIAL ON)
+if(UGM_WITH_MPI)
+  set_tests_properties(mpi.worker_killed_job_goes_on mpi.worker_killed_job_stops PROPERTIES RUN_SERIAL ON)
+endif()
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES ENVIRONMENT "${test_environment}")

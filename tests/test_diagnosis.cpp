@@ -195,7 +195,7 @@ TEST_CASE("diagnose names a planted repeated fracture and nothing else, and its 
   // it, LM 12.5, and one linear step from the base said 1.85 +- 0.47). Every run's head speed is
   // controlled to I = 2.75e-4, half the default: at the default, repeated fracture of 100 spheres
   // cascades past the quasi-static limit on some seeds (I 0.00098-0.001001), and a failed run ends
-  // the candidate's judgement. The count is estimated by its profile (calib/count_profile.hpp).
+  // the candidate's judgement. The count is estimated by its profile (calib/parameter_profile.hpp).
   // Measured when written (the study's row: FIXTURES at 24 kN, TARGET_INERTIAL_NUMBER=2.75e-4,
   // FIT_ON=mini_crush PLANTED=max_fractures scripts/diagnosis_study.sh OUT 0 4, 2026-12-23): the base
   // fit E 46.7, sigma_w 221 (45 and 200 made the data); max_fractures LM 27.6 (Holm 1.1e-6), the
@@ -223,11 +223,11 @@ TEST_CASE("diagnose names a planted repeated fracture and nothing else, and its 
   const ugm::CandidateConfirmation& cause = the_only_cause(d, "weakening repeated: max_fractures", "max_fractures", 5.0);
   CHECK(cause.fit.best.weakening == "repeated");
   REQUIRE(cause.profile.has_value());
-  const ugm::CountProfile& profile = *cause.profile;
+  const ugm::ParameterProfile& profile = *cause.profile;
   REQUIRE(profile.rows.size() == 5);  // the base count and every count of the search range above it
-  CHECK(profile.rows.front().count == 1);
-  CHECK(profile.rows.back().count == 5);
-  for (const ugm::CountProfile::Row& r : profile.rows) CHECK(r.failed.empty());
+  CHECK(profile.rows.front().value == 1);
+  CHECK(profile.rows.back().value == 5);
+  for (const ugm::ParameterProfile::Row& r : profile.rows) CHECK(r.failed.empty());
   CHECK(profile.rows.front().chi2 - profile.rows[static_cast<std::size_t>(profile.best - 1)].chi2 > ugm::profile_chi2_95);  // the base count is ruled out
   CHECK(cause.value == profile.best);
   CHECK(cause.fit.best.value("max_fractures") == profile.best);
@@ -297,14 +297,13 @@ TEST_CASE("diagnose names a planted compliance error on 8 repetitions and nothin
 
 namespace {
 
-// A copy of mini_crush of another sphere size, mass or load, as experiment `id`.
+// A copy of mini_crush of another sphere size, mass, load or mould height, as experiment `id`.
 struct SpecimenDesign {
   std::string id;
   double diameter_mm, mass_g, pmax_kN;
+  double mould_height_mm = 120.0;  // mini_crush's
 };
-// Two calibration experiments fitted jointly and one held out (other specimens). One size at two
-// heights (10 mm spheres, 250 and 139 g) is the design that shows the wall's friction alone, but
-// its extended fit does not yet recover it (results/diagnosis-power-study.md): no test of it here.
+// Two calibration experiments fitted jointly and one held out (other specimens).
 struct JointDesign {
   SpecimenDesign first, second, held;
 };
@@ -317,6 +316,15 @@ struct JointDesign {
 // loaded to 32 kN. The study's rows: HELD_OUT=small:32 REPETITIONS=8 LARGE_MM=14 LARGE_MASS_G=250
 // SMALL_MM=8 scripts/two_size_study.sh OUT 8 <planted>.
 const JointDesign two_sizes{{"spheres_14mm", 14.0, 250.0, 24.0}, {"spheres_8mm", 8.0, 139.0, 24.0}, {"spheres_8mm_32kN", 8.0, 139.0, 32.0}};
+
+// The design of the wall-friction test: one size at three heights. On one experiment, or on two
+// sizes, the wall's friction reads as a change of E (results/diagnosis-power-study.md); on one size
+// at two heights (10 mm spheres, 250 and 139 g in the 50 mm mould, H/D 1.9 and 1.05) it is the only
+// alarm, but the calibration pair cannot pin it: E and mu_wall trade along a flat valley, and a
+// held-out load at the same height is predicted as well by the base fit (chi2 12 on 11). Held out
+// instead: a specimen taller than both (400 g in a 200 mm mould, H/D 3.1), where the base fit
+// misses by far (Bg z -6.1, curve rms 52 %) and the truth does not (11 %).
+const JointDesign two_heights{{"spheres_250g", 10.0, 250.0, 24.0}, {"spheres_139g", 10.0, 139.0, 24.0}, {"spheres_400g_tall", 10.0, 400.0, 24.0, 200.0}};
 
 // `truth` (the planted candidate set by the caller) makes all three experiments of `design`: 8
 // repetitions, sigma_w 200 MPa, every run at I = 2.75e-4; the held-out one from other specimens
@@ -334,6 +342,7 @@ JointCase joint_case(const fs::path& dir, ugm::SynthSpec truth, const JointDesig
       j["specimen"]["dem"]["diameter_mm"] = s.diameter_mm;
       j["specimen"]["mass_g"] = s.mass_g;
       j["test"]["pmax_kN"] = s.pmax_kN;
+      j["mould"]["height_mm"] = s.mould_height_mm;
     });
     return ugm::load_experiment((dir / "fixtures" / s.id).string());
   };
@@ -452,4 +461,31 @@ TEST_CASE("with several calibration experiments and none held out, diagnose leav
   CHECK(named.held_out[1].fitted_on == std::vector<std::string>{"mini_crush"});
   CHECK(named.held_out[1].chi2_gain > 0.0);  // the offset fitted on the equal spheres predicts the graded mix better
   CHECK(named.chi2_gain == Approx(named.held_out[0].chi2_gain + named.held_out[1].chi2_gain));
+}
+
+TEST_CASE("diagnose names a planted wall friction fitted on one size at two heights and nothing else, its profile holds the planted value, and it predicts a taller specimen better", "[diagnosis][simulation][wall]") {
+  // mu_wall = 0.1 planted (0.7: the base): the wall carries less of the load, more reaches the
+  // bottom of the tall specimen. Measured when written (this design's study row, 2026-12-24,
+  // results/diagnosis-power-study.md): the base fit E 29.9 GPa (45 made the data), sigma_w 158 MPa
+  // (200); mu_wall LM 61.1 (Holm 6.9e-14), the compliance error alarmed too (9.42, Holm 0.021) and
+  // not named once mu_wall is taken, alpha and beta not alarmed. mu_wall's profile
+  // (parameter_profile.hpp) is flat from 0 to 0.6 (chi2 8.65-11.7) and 27.1 at the base: 0.40
+  // [0, 0.61]; the held-out chi2 from 76.0 to 41.8 (gain 95 % [7.4, 61.1]). A refit of 10
+  // evaluations from there did not move (256 runs more), so the profile's steps stand here. At
+  // 6 x 6 the design does not see it (LM 5.6). The extended fit from one Gauss-Newton step, before
+  // the profile, stopped at 0.49 [0.37, 0.60].
+  const fs::path dir = ugm::test::scratch("diagnosis_wall_friction");
+  ugm::SynthSpec truth = ugm::default_synth_spec(8);
+  truth.parameters.set("mu_wall", 0.1);
+  auto [tall, short_one, held, fit, spec] = joint_case(dir, truth, two_heights);
+  spec.refit_max_evals = 0;  // the profile's steps stand (below)
+  CHECK(fit.parameters.value("E_GPa") < 40.0);  // the base fit reads the lower wall friction as a softer E
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {tall, short_one, held}, spec);
+  INFO(d.verdict.text);
+  const ugm::CandidateConfirmation& cause = the_only_cause(d, "contact base: mu_wall", "mu_wall", 0.1);
+  REQUIRE(cause.profile.has_value());
+  CHECK(cause.profile->rows.size() == 8);  // 7 values over [0, 1.2] and the base value
+  CHECK(cause.high < 0.7);  // the base model's wall friction is ruled out
+  CHECK(cause.fit.best.value("mu_wall") == cause.value);
+  judged_on_the_held_out_experiment(d, cause, two_heights);
 }
