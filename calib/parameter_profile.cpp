@@ -41,33 +41,25 @@ ProfileInterval profile_interval(const std::vector<double>& values, const std::v
       if (inside(k)) out.low = std::min(out.low, values[k]), out.high = std::max(out.high, values[k]);
     return out;
   }
-  // From the best outwards to the first value outside; the crossing between it and the last one
-  // inside that has a chi2, linear in chi2.
-  auto crossing = [&](std::size_t outside, std::size_t last_finite_inside) {
-    const double t = (limit - chi2[last_finite_inside]) / (chi2[outside] - chi2[last_finite_inside]);
-    return values[last_finite_inside] + t * (values[outside] - values[last_finite_inside]);
+  // From the best outwards (step -1 or +1) to the first value outside; the end is the crossing
+  // between it and the last value inside that has a chi2, linear in chi2, but never short of a
+  // value not evaluated on the way (it stays inside); the grid's end where nothing lies outside.
+  auto end_towards = [&](std::ptrdiff_t step) {
+    std::size_t finite = out.best, last = out.best;
+    for (std::ptrdiff_t k = static_cast<std::ptrdiff_t>(out.best) + step; k >= 0 && k < static_cast<std::ptrdiff_t>(values.size()); k += step) {
+      const std::size_t at = static_cast<std::size_t>(k);
+      if (!inside(at)) {
+        const double t = (limit - chi2[finite]) / (chi2[at] - chi2[finite]);
+        const double crossing = values[finite] + t * (values[at] - values[finite]);
+        return step < 0 ? std::min(crossing, values[last]) : std::max(crossing, values[last]);
+      }
+      last = at;
+      if (std::isfinite(chi2[at])) finite = at;
+    }
+    return step < 0 ? values.front() : values.back();
   };
-  // A value not evaluated stays inside, however the crossing from the last finite one falls.
-  out.low = values.front();
-  for (std::size_t k = out.best, finite = out.best, last = out.best; k-- > 0;) {
-    if (inside(k)) {
-      last = k;
-      if (std::isfinite(chi2[k])) finite = k;
-      continue;
-    }
-    out.low = std::min(crossing(k, finite), values[last]);
-    break;
-  }
-  out.high = values.back();
-  for (std::size_t k = out.best + 1, finite = out.best, last = out.best; k < values.size(); ++k) {
-    if (inside(k)) {
-      last = k;
-      if (std::isfinite(chi2[k])) finite = k;
-      continue;
-    }
-    out.high = std::max(crossing(k, finite), values[last]);
-    break;
-  }
+  out.low = end_towards(-1);
+  out.high = end_towards(+1);
   return out;
 }
 
