@@ -199,7 +199,7 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
        << fixed(c.high, 4) << "] (" << c.interval_method << "); extended fit objective " << fixed(c.fit.json.value("objective", 0.0))
        << " over " << c.fit.json.value("dem_runs", 0) << " runs.\n\n";
     if (c.profile) {
-      md << "Its profile on the calibration set (chi2 after the base parameters' Gauss-Newton step at each value; within "
+      md << "Its profile on the calibration set (chi2 after two Gauss-Newton steps of the base parameters at each value; within "
          << fixed(profile_chi2_95) << " of the best: the interval):\n\n| " << c.candidate.parameter << " | chi2 |\n|---|---|\n";
       for (const ParameterProfile::Row& r : c.profile->rows)
         md << "| " << number_text(r.value) << " | " << (r.failed.empty() ? fixed(r.chi2) : "not evaluated: " + r.failed) << (r.value == c.profile->best ? " (best)" : "")

@@ -434,10 +434,10 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       conf.low = conf.profile->low, conf.high = conf.profile->high;
       if (whole_number) {
         // A count cannot be searched continuously: the base parameters are refitted at the best.
-        conf.interval_method = "a whole number: its profile over the counts on the calibration set (at each, the base parameters' Gauss-Newton step), the counts within chi2 3.84 of the best; the base parameters refitted at the best";
+        conf.interval_method = "a whole number: its profile over the counts on the calibration set (at each, two Gauss-Newton steps of the base parameters), the counts within chi2 3.84 of the best; the base parameters refitted at the best";
       } else {
         fs.fit.push_back(c.parameter);
-        conf.interval_method = "its profile on the calibration set (at each grid value, the base parameters' Gauss-Newton step), where chi2 is within 3.84 of the best; the extended fit searched from the best grid value";
+        conf.interval_method = "its profile on the calibration set (at each grid value, two Gauss-Newton steps of the base parameters), where chi2 is within 3.84 of the best; the extended fit searched from the best grid value";
       }
     } else {
       // Searched with the base parameters. An instrument's parameter too: each point reads the record
