@@ -135,7 +135,9 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "and each candidate's score); Holm's step-down keeps the chance of any alarm on data the model could have made at "
      << diagnosis_false_alarm_rate << ". A candidate is named when its score raises an alarm, is refitted with the base parameters on "
         "the calibration set and is a cause only if it then predicts the held-out experiments (or, with several calibration experiments and none held out, each of them "
-        "left out of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). calib/README.md gives the design and its references.\n\n";
+        "left out of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). A candidate still alarmed once "
+        "the cause is taken is refitted side by side: it is the cause instead if, once it is taken, the first no longer raises an alarm; "
+        "if each leaves the other alarmed, the verdict is ambiguous and names both. calib/README.md gives the design and its references.\n\n";
   md << "## Signatures at the fit\n\n| experiment | group | statistic | dof | p | p (Holm, family) |\n|---|---|---|---|---|---|\n";
   std::size_t member = 0;
   for (const MisfitSignature& s : d.signatures)
@@ -192,7 +194,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     md << "\n";
   }
   if (!d.still_alarmed.empty())
-    md << "Still raising an alarm once the cause is taken (at the extended fit, the cause's direction projected out; not refitted): "
+    md << "Still raising an alarm once the cause is taken (at the extended fit, the cause's direction projected out; those below were "
+          "refitted side by side, while refits were left): "
        << nlohmann::json(d.still_alarmed).dump() << ".\n\n";
   for (const CandidateConfirmation& c : d.confirmations) {
     md << "### " << c.candidate.label() << "\n\n" << c.candidate.parameter << " = " << fixed(c.value, 4) << ", 95 % [" << fixed(c.low, 4) << ", "
@@ -219,7 +222,13 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
          << fixed(h.after.bg_error_points) << " | " << fixed(h.before.sieves_rms_points) << " | " << fixed(h.after.sieves_rms_points) << " | ["
          << fixed(h.gain_low) << ", " << fixed(h.gain_high) << "] |\n";
     md << "\nIn all: chi2 gain " << fixed(c.chi2_gain) << ", 95 % [" << fixed(c.gain_low) << ", " << fixed(c.gain_high) << "]: "
-       << (c.predicts_better() ? "predicts better, a cause" : "predicts no better, not a cause") << ".\n\n";
+       << (!c.predicts_better()           ? "predicts no better, not a cause"
+           : !c.accounted_for_by.empty() ? "predicts better, but " + c.accounted_for_by +
+                                               ", refitted side by side, accounts for it (once that is taken this no longer raises an alarm, "
+                                               "while that still did once this was taken): not the cause"
+           : !c.beside.empty()           ? "predicts better beside " + c.beside + ", neither accounting for the other's alarm: the verdict is ambiguous"
+                                         : std::string("predicts better, a cause"))
+       << ".\n\n";
   }
   md << "\n## Decisions this report rests on\n\n"
      << "- The screening and the extended fits use the fit's objective with the sieves added wherever a repetition has both sieve "
@@ -233,6 +242,10 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
      << "- With several calibration experiments and none held out, each is left out in turn: the base and the extended model are "
         "both refitted on the others (each from one Gauss-Newton step on their rows) and predict it. Where experiments are held out, "
         "they alone judge: a parameter that only the calibration experiments together identify cannot be predicted from one of them.\n"
+     << "- The alarmed candidates are refitted strongest first until one predicts the held-out data better (at most "
+     << diagnosis_max_refits << " refits in all); what still raises an alarm once it is taken is refitted side by side from the base fit, "
+        "and takes its place as the cause when, once it is taken, the first no longer raises an alarm (it accounts for the first's "
+        "misfit, and not the reverse).\n"
      << "- A dataset's provenance is never read.\n";
   return md.str();
 }

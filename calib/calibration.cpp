@@ -49,6 +49,15 @@ Bounds default_bounds(const std::string& name) {
   return {d->search_lower, d->search_upper};
 }
 
+ModelParameters stepped_within_bounds(ModelParameters p, const ModelParameters& from, const std::vector<std::string>& names,
+                                      const Eigen::VectorXd& delta) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const Bounds b = default_bounds(names[i]);
+    p.set(names[i], std::clamp(from.value(names[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
+  }
+  return p;
+}
+
 void FitSpec::validate() const {
   if (fit.empty()) throw std::invalid_argument("--fit: no parameter to fit; expected e.g. E_GPa,sigma_w_MPa,cw");
   for (std::size_t i = 0; i < fit.size(); ++i) {

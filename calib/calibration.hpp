@@ -30,6 +30,11 @@ Bounds default_bounds(const std::string& name);
 // directions use it, so the screening at a fit reuses the fit's Jacobian runs.
 double jacobian_step(double value, const Bounds& bounds, double relative);
 
+// `p` with each of `names` set to its value in `from` moved by delta(i), clamped to its default
+// bounds: a Gauss-Newton step (the diagnosis's starts, a profile's steps) that cannot leave a range.
+ModelParameters stepped_within_bounds(ModelParameters p, const ModelParameters& from, const std::vector<std::string>& names,
+                                      const Eigen::VectorXd& delta);
+
 struct FitSpec {
   std::vector<std::string> fit;            // names of the fitted parameters
   ModelParameters start;                   // start point of the fitted ones, values of the others

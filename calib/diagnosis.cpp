@@ -223,7 +223,9 @@ nlohmann::ordered_json CandidateConfirmation::to_json() const {
           {"held_out", rows},
           {"held_out_chi2_gain", chi2_gain},
           {"held_out_chi2_gain_ci95", {gain_low, gain_high}},
-          {"predicts_better", predicts_better()}};
+          {"predicts_better", predicts_better()},
+          {"accounted_for_by", accounted_for_by},
+          {"confirmed_beside", beside}};
 }
 
 nlohmann::ordered_json Diagnosis::to_json() const {
@@ -324,7 +326,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   out.screening = screen_candidates(objective, fit.parameters, fit.fitted, candidates, spec.jacobian_step_relative, landed);
   for (const CandidateScore& c : out.screening.scores)
     say("  " + c.candidate.label() + (c.not_screened.empty() ? "" : ": not screened (" + c.not_screened + ")") + ": LM " + number_text(std::round(c.test.statistic * 100) / 100) + ", p " +
-        number_text(std::round(c.test.p_value * 1000) / 1000) +
+        number_text(std::round(c.test.p_value * 1000) / 1000) + ", " + number_text(std::round(c.test.absorbed_share * 1000) / 10) + " % absorbed" +
         (c.seeds_left_out.empty() ? "" : " (" + std::to_string(c.seeds_left_out.size()) + " seed pair(s) left out of its derivative: a run failed)"));
   out.alarms = alarm_family(out.signatures, out.screening);
   std::vector<std::size_t> queue = alarmed_candidates(out.screening, out.alarms);
@@ -334,9 +336,9 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   std::vector<CauseSummary> summaries;
   int refits = 0;
   std::optional<JointObjective> calibration_objective;  // the calibration set alone: a count's profile must not see the held-out data
-  while (!queue.empty() && refits < diagnosis_max_refits) {
-    const std::size_t index = queue.front();
-    queue.erase(queue.begin());
+  // Refits one candidate on the calibration set and judges it on the held-out experiments (its
+  // summary and confirmation recorded); returns its extended fit when it predicts better.
+  auto refit_and_judge = [&](const std::size_t index) -> std::optional<ModelParameters> {
     ++refits;
     const CandidateScore& score = out.screening.scores[index];
     const Candidate& c = score.candidate;
@@ -364,11 +366,8 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       if (with_candidate) A << J, score.sensitivity(rows);
       else A << J;
       const Eigen::VectorXd delta = A.completeOrthogonalDecomposition().solve(-r);
-      ModelParameters p = with_candidate ? with_candidate_variant(fit.parameters, c) : fit.parameters;
-      for (std::size_t i = 0; i < fit.fitted.size(); ++i) {
-        const Bounds b = default_bounds(fit.fitted[i]);
-        p.set(fit.fitted[i], std::clamp(fit.parameters.value(fit.fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
-      }
+      ModelParameters p = stepped_within_bounds(with_candidate ? with_candidate_variant(fit.parameters, c) : fit.parameters, fit.parameters,
+                                                fit.fitted, delta);
       if (with_candidate) {
         double v = std::clamp(base_value + delta(delta.size() - 1), d->search_lower, d->search_upper);
         // A count cannot be searched continuously: it is held at the step's rounding.
@@ -392,7 +391,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       summaries.push_back(s);
       out.not_seen_by_calibration.push_back(c.label());
       --refits;  // nothing was fitted: it does not take a refit's place
-      continue;
+      return std::nullopt;
     }
     out.named.push_back(c.label());
     say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
@@ -425,7 +424,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                                          out.screening.base_directions(calibration_row_set, Eigen::all), landed);
       } catch (const std::runtime_error& failed) {
         not_judged(failed.what());
-        continue;
+        return std::nullopt;
       }
       for (const ParameterProfile::Row& r : conf.profile->rows)
         say("  " + c.parameter + " = " + number_text(r.value) + ": chi2 " + (r.failed.empty() ? number_text(std::round(r.chi2 * 100) / 100) : "not evaluated (" + r.failed + ")"));
@@ -522,7 +521,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       }
     } catch (const std::runtime_error& failed) {
       not_judged(failed.what());
-      continue;
+      return std::nullopt;
     }
     conf.gain_low = conf.chi2_gain - std::sqrt(half_width_squared), conf.gain_high = conf.chi2_gain + std::sqrt(half_width_squared);
     CauseSummary s{c.label(), c.parameter, conf.value, conf.low, conf.high};
@@ -540,19 +539,81 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const bool cause = s.confirmed;
     const ModelParameters extended = conf.fit.best;
     out.confirmations.push_back(std::move(conf));
-    if (!cause) continue;
-    // A cause is taken: what is left is judged at the extended fit, every experiment's residuals
-    // there (runs recorded by its fit and its predictions) with the cause's direction projected out.
-    // What still raises an alarm is reported, not refitted (one cause per diagnosis).
+    if (!cause) return std::nullopt;
+    return extended;
+  };
+  // Every experiment's residuals at a candidate's extended fit (runs recorded by its fit and its
+  // predictions), with the base directions and the candidate's: what is left once it is taken.
+  auto once_taken = [&](const std::size_t index, const ModelParameters& extended) {
+    const CandidateScore& score = out.screening.scores[index];
     std::optional<JointObjective> reread;  // an instrument cause reads the record anew
-    if (c.role == "instrument") reread.emplace(objective.read_as(extended));
+    if (score.candidate.role == "instrument") reread.emplace(objective.read_as(extended));
     const Residuals& at_extended = (reread ? *reread : objective).evaluate(extended, landed, reread.has_value()).residuals;
     Eigen::MatrixXd J(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
     J << out.screening.base_directions, score.sensitivity;
     const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(at_extended.values.data(), static_cast<Eigen::Index>(at_extended.values.size()));
-    for (std::size_t left : still_alarmed(out.screening, r, J, queue)) out.still_alarmed.push_back(out.screening.scores[left].candidate.label());
-    break;
+    return std::make_pair(r, J);
+  };
+  auto summary_of = [&](std::size_t index) -> CauseSummary& {
+    const std::string label = out.screening.scores[index].candidate.label();
+    return *std::find_if(summaries.begin(), summaries.end(), [&](const CauseSummary& s) { return s.label == label; });
+  };
+  auto confirmation_of = [&](std::size_t index) -> CandidateConfirmation& {
+    const std::string label = out.screening.scores[index].candidate.label();
+    return *std::find_if(out.confirmations.begin(), out.confirmations.end(), [&](const CandidateConfirmation& c) { return c.candidate.label() == label; });
+  };
+  std::optional<std::size_t> cause;
+  std::vector<std::size_t> left;  // still alarmed once the cause is taken
+  while (!queue.empty() && refits < diagnosis_max_refits && !cause) {
+    const std::size_t index = queue.front();
+    queue.erase(queue.begin());
+    const std::optional<ModelParameters> extended = refit_and_judge(index);
+    if (!extended) continue;
+    cause = index;
+    const auto [r, J] = once_taken(index, *extended);
+    left = still_alarmed(out.screening, r, J, queue);
+    for (std::size_t i : left)
+      say("  still alarmed once it is taken: " + out.screening.scores[i].candidate.label() + " (LM " +
+          number_text(std::round(score_test(r, J, out.screening.scores[i].sensitivity).statistic * 100) / 100) + ")");
   }
+  // A cause is taken; what still raises an alarm once it is, is refitted side by side (from the base
+  // fit, not on top of the cause), strongest first, while refits are left. Two extensions that
+  // soften the same curve both predict better (a size-dependent weakening taken for the wall's
+  // friction: results/diagnosis-power-study.md), so the held-out gain alone cannot choose; the
+  // challenger is the cause instead when, once it is taken, the cause no longer raises an alarm
+  // while it did raise one once the cause was taken (accounts_for, diagnosis_verdict.hpp). Until
+  // 2026-12-24 what was left was only listed, and a planted beta of +2 was named mu_wall.
+  std::set<std::size_t> challenged;
+  while (cause && refits < diagnosis_max_refits) {
+    const auto next = std::find_if(left.begin(), left.end(), [&](std::size_t i) { return !challenged.count(i); });
+    if (next == left.end()) break;
+    const std::size_t challenger = *next;
+    challenged.insert(challenger);
+    queue.erase(std::remove(queue.begin(), queue.end(), challenger), queue.end());
+    say("still alarmed once " + out.screening.scores[*cause].candidate.label() + " is taken: " + out.screening.scores[challenger].candidate.label() +
+        "; refitting it side by side");
+    const std::optional<ModelParameters> extended = refit_and_judge(challenger);
+    if (!extended) continue;
+    const auto [r, J] = once_taken(challenger, *extended);
+    CauseSummary& incumbent = summary_of(*cause);
+    const ScoreTest left_of_incumbent = score_test(r, J, out.screening.scores[*cause].sensitivity);
+    const std::string lm = " (LM " + number_text(std::round(left_of_incumbent.statistic * 100) / 100) + ")";
+    if (accounts_for(out.screening, r, J, *cause)) {
+      say("  once it is taken " + incumbent.label + " no longer raises an alarm" + lm + ": it accounts for it, and is taken as the cause instead");
+      incumbent.accounted_for_by = out.screening.scores[challenger].candidate.label();
+      confirmation_of(*cause).accounted_for_by = incumbent.accounted_for_by;
+      std::vector<std::size_t> among = queue;
+      for (std::size_t i : left)
+        if (i != challenger && std::find(among.begin(), among.end(), i) == among.end()) among.push_back(i);
+      cause = challenger;
+      left = still_alarmed(out.screening, r, J, among);
+    } else {
+      say("  " + incumbent.label + " still raises an alarm once it is taken" + lm + ": neither accounts for the other");
+      summary_of(challenger).beside = incumbent.label;
+      confirmation_of(challenger).beside = incumbent.label;
+    }
+  }
+  for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());
   out.verdict = diagnosis_verdict(out.alarms, out.signatures, summaries, out.still_alarmed);
   return out;
 }

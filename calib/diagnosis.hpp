@@ -64,6 +64,10 @@ struct CandidateConfirmation {
   std::vector<HeldOutComparison> held_out;
   double chi2_gain = 0.0, gain_low = 0.0, gain_high = 0.0;  // summed over the held-out experiments
   bool predicts_better() const;          // diagnosis_verdict.hpp's rule
+  // Where it predicts better but is not the cause (diagnosis_verdict.hpp's accounts_for): the label
+  // of the candidate refitted side by side that accounts for its alarm, or of the cause beside which
+  // it predicts better too, neither accounting for the other. Empty otherwise.
+  std::string accounted_for_by, beside;
   nlohmann::ordered_json to_json() const;
 };
 
@@ -75,7 +79,7 @@ struct Diagnosis {
   std::vector<std::string> named;                // candidates refitted in turn (labels)
   std::vector<std::string> not_seen_by_calibration;  // alarmed, but the calibration set cannot estimate them: not refitted
   std::vector<std::string> not_judged;           // "label: why": its extended fit or a prediction stopped on a failed run
-  std::vector<std::string> still_alarmed;        // after the cause: candidates still alarmed (not refitted)
+  std::vector<std::string> still_alarmed;        // after the cause: candidates still alarmed (those refitted side by side among them)
   std::vector<CandidateConfirmation> confirmations;
   DiagnosisVerdict verdict;
   std::vector<std::int64_t> run_ids;

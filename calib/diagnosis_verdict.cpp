@@ -59,9 +59,15 @@ std::vector<std::size_t> still_alarmed(const Screening& s, const Eigen::VectorXd
   return out;
 }
 
+bool accounts_for(const Screening& s, const Eigen::VectorXd& r_at_challenger, const Eigen::MatrixXd& J_with_challenger, std::size_t first) {
+  return still_alarmed(s, r_at_challenger, J_with_challenger, {first}).empty();
+}
+
 bool predicts_better(double chi2_gain, double gain_low) { return chi2_gain > 0.0 && gain_low > 0.0; }
 
-nlohmann::ordered_json DiagnosisVerdict::to_json() const { return {{"kind", kind}, {"text", text}, {"causes", causes}}; }
+nlohmann::ordered_json DiagnosisVerdict::to_json() const {
+  return {{"kind", kind}, {"text", text}, {"causes", causes}, {"alternatives", alternatives}};
+}
 
 DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
                                    const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed) {
@@ -79,14 +85,19 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
   }
   std::string causes, unconfirmed;
   for (const CauseSummary& c : named) {
-    char text[400];
-    if (c.confirmed) {
-      std::snprintf(text, sizeof text, "cause: %s = %s [%s, %s]; held-out misfit (chi2) from %s to %s (gain 95 %% [%s, %s]), curve rms %s %% to %s %%",
+    char text[640];
+    if (c.confirmed && !c.accounted_for_by.empty()) {
+      std::snprintf(text, sizeof text, "%s predicts better too (chi2 %s to %s), but %s accounts for it: once that is taken %s no longer raises an alarm, while it still did once %s was taken",
+                    c.label.c_str(), g3(c.chi2_before).c_str(), g3(c.chi2_after).c_str(), c.accounted_for_by.c_str(), c.parameter.c_str(),
+                    c.parameter.c_str());
+      unconfirmed += (unconfirmed.empty() ? "" : "; ") + std::string(text);
+    } else if (c.confirmed) {
+      std::snprintf(text, sizeof text, "%s = %s [%s, %s]; held-out misfit (chi2) from %s to %s (gain 95 %% [%s, %s]), curve rms %s %% to %s %%",
                     c.label.c_str(), g3(c.value).c_str(), g3(c.low).c_str(), g3(c.high).c_str(), g3(c.chi2_before).c_str(),
                     g3(c.chi2_after).c_str(), g3(c.gain_low).c_str(), g3(c.gain_high).c_str(), g3(c.curve_rms_before).c_str(),
                     g3(c.curve_rms_after).c_str());
-      causes += (causes.empty() ? "" : "; ") + std::string(text);
-      v.causes.push_back(c.label);
+      causes += (causes.empty() ? "" : c.beside.empty() ? "; " : "; or ") + std::string(text);
+      (c.beside.empty() ? v.causes : v.alternatives).push_back(c.label);
     } else if (!c.failure.empty()) {
       unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " could not be judged (" + c.failure + "): not confirmed";
     } else if (!c.seen_by_calibration) {
@@ -104,10 +115,23 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
   }
   if (!causes.empty()) {
     std::string left;
-    for (const std::string& l : still_alarmed) left += (left.empty() ? "" : ", ") + l;
-    v.kind = "cause";
-    v.text = causes + (unconfirmed.empty() ? "" : "; not a cause: " + unconfirmed) +
-             (left.empty() ? "" : "; still beyond the noise once it is taken, not refitted: " + left);
+    for (const std::string& l : still_alarmed)
+      if (std::none_of(named.begin(), named.end(), [&](const CauseSummary& c) { return c.label == l; })) left += (left.empty() ? "" : ", ") + l;
+    const std::string rest = (unconfirmed.empty() ? "" : "; not a cause: " + unconfirmed) +
+                             (left.empty() ? "" : "; still beyond the noise once it is taken, not refitted: " + left);
+    if (v.alternatives.empty()) {
+      v.kind = "cause";
+      v.text = "cause: " + causes + rest;
+      return v;
+    }
+    // A candidate refitted side by side predicts better too and neither accounts for the other's
+    // alarm: the data cannot tell them apart (or both act). Naming one would be a guess.
+    v.alternatives.insert(v.alternatives.begin(), v.causes.begin(), v.causes.end());
+    v.causes.clear();
+    v.kind = "ambiguous";
+    v.text = "a misfit that " + std::to_string(v.alternatives.size()) +
+             " candidates each explain, which these data cannot tell apart (each predicts the held-out data better, and once either is "
+             "taken the other still raises an alarm): " + causes + rest;
     return v;
   }
   // Only candidate scores alarmed, and none of them predicts the held-out data better: the

@@ -48,6 +48,16 @@ std::vector<std::size_t> alarmed_candidates(const Screening& screening, const Al
 std::vector<std::size_t> still_alarmed(const Screening& screening, const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
                                        const std::vector<std::size_t>& among);
 
+// Two extensions that soften the same curve both predict the held-out data better, and the one
+// taken first (the stronger score) leaves the other alarmed. The challenger accounts for the first
+// when, once it is taken, the first no longer raises an alarm: the first's misfit is a part of the
+// challenger's and not the reverse (the encompassing principle: Mizon and Richard, Econometrica 54,
+// 1986), so the challenger is the cause. r_at_challenger: every experiment's residuals at the
+// challenger's extended fit; J_with_challenger: the base directions and the challenger's; the test
+// is still_alarmed's, on the first alone.
+bool accounts_for(const Screening& screening, const Eigen::VectorXd& r_at_challenger, const Eigen::MatrixXd& J_with_challenger,
+                  std::size_t first);
+
 // An extension predicts better when the held-out chi2 falls by more than its seed noise: the 95 %
 // jackknife interval of the gain lies above zero. One that fits better but predicts no better is
 // not a cause.
@@ -62,16 +72,23 @@ struct CauseSummary {
   bool confirmed = false;
   bool seen_by_calibration = true;  // the calibration set can estimate its parameter (else it is not refitted)
   std::string failure{};  // its extended fit or a prediction stopped on a failed run (why): not judged
+  // Confirmed but not the cause alone: the candidate that accounts for it (accounts_for), or the
+  // one taken first, beside which it also predicts better, neither accounting for the other.
+  std::string accounted_for_by{}, beside{};
 };
 
 struct DiagnosisVerdict {
-  std::string kind;  // "no misfit", "cause", "unexplained"
+  std::string kind;  // "no misfit", "cause", "ambiguous", "unexplained"
   std::string text;  // one paragraph
   std::vector<std::string> causes;  // labels of the confirmed candidates
+  std::vector<std::string> alternatives;  // "ambiguous": the candidates that each explain it, the first taken first
   nlohmann::ordered_json to_json() const;
 };
-// still_alarmed: candidates that still raise an alarm once the cause is taken (not refitted).
-// Kinds: "cause" when a refitted candidate predicts better; "no misfit" when nothing alarms, or
+// still_alarmed: candidates that still raise an alarm once the cause is taken (those among `named`
+// are said with their judgement, the others as not refitted).
+// Kinds: "cause" when a refitted candidate predicts better; "ambiguous" when one refitted side by
+// side with it predicts better too and neither accounts for the other (CauseSummary::beside);
+// "no misfit" when nothing alarms, or
 // when only candidate scores alarm and every one of them, judged on held-out data, predicts no
 // better (an in-sample lean that cross-validation does not bear out); "unexplained" otherwise (a
 // signature group beyond the noise, or alarms with nothing held out to judge them on).

@@ -85,13 +85,7 @@ ParameterProfile profile_parameter(JointObjective& calibration, const ModelParam
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> least_squares(J);
   std::vector<Eigen::VectorXd> steps;
   std::vector<double> chi2;
-  auto stepped = [&](ModelParameters p, const Eigen::VectorXd& delta) {
-    for (std::size_t i = 0; i < fitted.size(); ++i) {
-      const Bounds b = default_bounds(fitted[i]);
-      p.set(fitted[i], std::clamp(at_base.value(fitted[i]) + delta(static_cast<Eigen::Index>(i)), b.lower, b.upper));
-    }
-    return p;
-  };
+  auto stepped = [&](const ModelParameters& p, const Eigen::VectorXd& delta) { return stepped_within_bounds(p, at_base, fitted, delta); };
   auto residuals_at = [&](const ModelParameters& p) {
     const Residuals& r = calibration.evaluate(p, landed).residuals;
     const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(r.values.data(), static_cast<Eigen::Index>(r.values.size()));

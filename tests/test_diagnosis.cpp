@@ -478,7 +478,7 @@ TEST_CASE("diagnose names a planted wall friction fitted on one size at two heig
   ugm::SynthSpec truth = ugm::default_synth_spec(8);
   truth.parameters.set("mu_wall", 0.1);
   auto [tall, short_one, held, fit, spec] = joint_case(dir, truth, two_heights);
-  spec.refit_max_evals = 0;  // the profile's steps stand (below)
+  spec.refit_max_evals = 0;  // the profile's steps stand (above)
   CHECK(fit.parameters.value("E_GPa") < 40.0);  // the base fit reads the lower wall friction as a softer E
   const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {tall, short_one, held}, spec);
   INFO(d.verdict.text);

@@ -77,6 +77,75 @@ TEST_CASE("diagnosis verdict: a planted direction raises an alarm, a copy of it 
   CHECK(v.text.rfind("no misfit beyond the scatter", 0) == 0);
 }
 
+namespace {
+// The residuals of a linearised extended fit: r with its projection on the directions removed.
+Eigen::VectorXd once_fitted(const Eigen::VectorXd& r, const Eigen::MatrixXd& directions) {
+  return r - directions * directions.colPivHouseholderQr().solve(r);
+}
+Eigen::MatrixXd with_direction(const Eigen::MatrixXd& J, const Eigen::VectorXd& s) {
+  Eigen::MatrixXd out(J.rows(), J.cols() + 1);
+  out << J, s;
+  return out;
+}
+}  // namespace
+
+TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extension accounts for the other's alarm is the cause", "[diagnosis][verdict]") {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> unit;
+  const int m = 40;
+  Eigen::MatrixXd J(m, 2);
+  Eigen::VectorXd noise(m), first(m), own(m), unrelated(m);
+  for (int k = 0; k < m; ++k)
+    J(k, 0) = 1.0, J(k, 1) = k / double(m), noise(k) = unit(rng), first(k) = std::sin(k), own(k) = std::cos(3.0 * k), unrelated(k) = std::sin(5.0 * k + 1.0);
+  // The truth moves the residuals along `first` and a part of its own: the first candidate takes
+  // a share of it (both soften the same curve), the true one all of it.
+  const Eigen::VectorXd truth = first + 0.8 * own;
+  const Eigen::VectorXd r = noise - 2.0 * truth;
+  const ugm::Screening s = screening_of(r, J, {first, truth, unrelated});
+  CHECK(s.scores[0].test.p_value < 1e-3);  // the first is alarmed on its own
+  // Once the first is taken the truth still raises an alarm; once the truth is taken the first does not.
+  CHECK_FALSE(ugm::accounts_for(s, once_fitted(r, with_direction(J, first)), with_direction(J, first), 1));
+  CHECK(ugm::accounts_for(s, once_fitted(r, with_direction(J, truth)), with_direction(J, truth), 0));
+  // Two effects, each of its own: neither accounts for the other.
+  const Eigen::VectorXd two = noise - 2.0 * first - 2.0 * unrelated;
+  const ugm::Screening two_effects = screening_of(two, J, {first, truth, unrelated});
+  CHECK_FALSE(ugm::accounts_for(two_effects, once_fitted(two, with_direction(J, first)), with_direction(J, first), 2));
+  CHECK_FALSE(ugm::accounts_for(two_effects, once_fitted(two, with_direction(J, unrelated)), with_direction(J, unrelated), 0));
+
+  // The verdict names the one that accounts for the other, and says why the other is not the cause.
+  ugm::AlarmFamily family;
+  family.members.push_back({"a: the curve", 0.3, 0.6});
+  family.members.push_back({"candidate contact base: mu_wall", 1e-8, 3e-8});
+  family.members.push_back({"candidate weakening size-dependent: beta", 1e-3, 2e-3});
+  family.first_candidate = 1;
+  const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.3)};
+  ugm::CauseSummary taken_first{"contact base: mu_wall", "mu_wall", 0.48, 0.48, 0.61, 53.7, 9.5, 20.7, 67.7, 30.0, 8.0, true, true};
+  ugm::CauseSummary challenger{"weakening size-dependent: beta", "beta", 1.8, 1.0, 2.6, 53.7, 8.0, 22.0, 70.0, 30.0, 7.0, true, true};
+  taken_first.accounted_for_by = challenger.label;
+  const ugm::DiagnosisVerdict v = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {});
+  CHECK(v.kind == "cause");
+  CHECK(v.causes == std::vector<std::string>{"weakening size-dependent: beta"});
+  CHECK(v.text.rfind("cause: weakening size-dependent: beta = 1.8 [1, 2.6]", 0) == 0);
+  CHECK(v.text.find("contact base: mu_wall predicts better too (chi2 53.7 to 9.5), but weakening size-dependent: beta accounts for it") != std::string::npos);
+  // Neither accounting for the other: no cause is named, both are given as alternatives.
+  taken_first.accounted_for_by.clear();
+  challenger.beside = taken_first.label;
+  const ugm::DiagnosisVerdict both = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {challenger.label});
+  CHECK(both.kind == "ambiguous");
+  CHECK(both.causes.empty());
+  CHECK(both.alternatives == std::vector<std::string>{"contact base: mu_wall", "weakening size-dependent: beta"});
+  CHECK(both.text.rfind("a misfit that 2 candidates each explain, which these data cannot tell apart", 0) == 0);
+  CHECK(both.text.find("contact base: mu_wall = 0.48 [0.48, 0.61]; held-out misfit (chi2) from 53.7 to 9.5") != std::string::npos);
+  CHECK(both.text.find("; or weakening size-dependent: beta = 1.8 [1, 2.6]") != std::string::npos);
+  CHECK(both.text.find("not refitted") == std::string::npos);  // refitted side by side, it is not listed as left unrefitted
+  // One that predicts no better beside the cause leaves the cause standing.
+  challenger.confirmed = false;
+  const ugm::DiagnosisVerdict one = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {challenger.label});
+  CHECK(one.kind == "cause");
+  CHECK(one.causes == std::vector<std::string>{"contact base: mu_wall"});
+  CHECK(one.alternatives.empty());
+}
+
 TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data better than the seed noise", "[diagnosis][verdict]") {
   CHECK(ugm::predicts_better(12.0, 3.0));
   CHECK_FALSE(ugm::predicts_better(12.0, -1.0));  // better on average, within the noise
