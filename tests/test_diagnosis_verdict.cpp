@@ -37,15 +37,44 @@ ugm::MisfitSignature quiet_signature(const std::string& id, double p_curve) {
   return s;
 }
 
+// m residuals: two base directions (a level and a slope) and unit noise from `seed`.
+struct MadeUpResiduals {
+  Eigen::MatrixXd J;
+  Eigen::VectorXd noise;
+};
+MadeUpResiduals made_up(int m, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> unit;
+  MadeUpResiduals out{Eigen::MatrixXd(m, 2), Eigen::VectorXd(m)};
+  for (int k = 0; k < m; ++k) out.J(k, 0) = 1.0, out.J(k, 1) = k / double(m), out.noise(k) = unit(rng);
+  return out;
+}
+
+// A direction over m residuals, f(k) at residual k.
+template <class F>
+Eigen::VectorXd direction(int m, F f) {
+  Eigen::VectorXd out(m);
+  for (int k = 0; k < m; ++k) out(k) = f(double(k));
+  return out;
+}
+
+// The residuals of a linearised extended fit: r with its projection on the directions removed.
+Eigen::VectorXd once_fitted(const Eigen::VectorXd& r, const Eigen::MatrixXd& directions) {
+  return r - directions * directions.colPivHouseholderQr().solve(r);
+}
+Eigen::MatrixXd with_direction(const Eigen::MatrixXd& J, const Eigen::VectorXd& s) {
+  Eigen::MatrixXd out(J.rows(), J.cols() + 1);
+  out << J, s;
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("diagnosis verdict: a planted direction raises an alarm, a copy of it drops out once it is taken, noise raises none", "[diagnosis][verdict]") {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> unit;
   const int m = 30;
-  Eigen::MatrixXd J(m, 2);
-  Eigen::VectorXd noise(m), planted(m), other(m);
-  for (int k = 0; k < m; ++k) J(k, 0) = 1.0, J(k, 1) = k / double(m), noise(k) = unit(rng), planted(k) = std::sin(k), other(k) = std::cos(3.0 * k);
+  const auto [J, noise] = made_up(m, 5);
+  const Eigen::VectorXd planted = direction(m, [](double k) { return std::sin(k); });
+  const Eigen::VectorXd other = direction(m, [](double k) { return std::cos(3.0 * k); });
   // The data: noise plus 1.5 units of the planted candidate along its direction (not in J's span).
   const Eigen::VectorXd r = noise - 1.5 * planted;
   const ugm::Screening s = screening_of(r, J, {other, planted, 2.0 * planted + 0.01 * other});
@@ -77,26 +106,12 @@ TEST_CASE("diagnosis verdict: a planted direction raises an alarm, a copy of it 
   CHECK(v.text.rfind("no misfit beyond the scatter", 0) == 0);
 }
 
-namespace {
-// The residuals of a linearised extended fit: r with its projection on the directions removed.
-Eigen::VectorXd once_fitted(const Eigen::VectorXd& r, const Eigen::MatrixXd& directions) {
-  return r - directions * directions.colPivHouseholderQr().solve(r);
-}
-Eigen::MatrixXd with_direction(const Eigen::MatrixXd& J, const Eigen::VectorXd& s) {
-  Eigen::MatrixXd out(J.rows(), J.cols() + 1);
-  out << J, s;
-  return out;
-}
-}  // namespace
-
 TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extension accounts for the other's alarm is the cause", "[diagnosis][verdict]") {
-  std::mt19937 rng(11);
-  std::normal_distribution<double> unit;
   const int m = 40;
-  Eigen::MatrixXd J(m, 2);
-  Eigen::VectorXd noise(m), first(m), own(m), unrelated(m);
-  for (int k = 0; k < m; ++k)
-    J(k, 0) = 1.0, J(k, 1) = k / double(m), noise(k) = unit(rng), first(k) = std::sin(k), own(k) = std::cos(3.0 * k), unrelated(k) = std::sin(5.0 * k + 1.0);
+  const auto [J, noise] = made_up(m, 11);
+  const Eigen::VectorXd first = direction(m, [](double k) { return std::sin(k); });
+  const Eigen::VectorXd own = direction(m, [](double k) { return std::cos(3.0 * k); });
+  const Eigen::VectorXd unrelated = direction(m, [](double k) { return std::sin(5.0 * k + 1.0); });
   // The truth moves the residuals along `first` and a part of its own: the first candidate takes
   // a share of it (both soften the same curve), the true one all of it.
   const Eigen::VectorXd truth = first + 0.8 * own;
