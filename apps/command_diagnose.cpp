@@ -197,6 +197,10 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
     md << "Still raising an alarm once the cause is taken (at the extended fit, the cause's direction projected out; those below were "
           "refitted side by side, while refits were left): "
        << nlohmann::json(d.still_alarmed).dump() << ".\n\n";
+  if (!d.accounted_for_by_the_cause.empty())
+    md << "Alarmed beside the cause, and no longer once it is taken (not refitted side by side: whether they account for the cause "
+          "as well, which would make the verdict ambiguous, is asked with --refit-rivals): "
+       << nlohmann::json(d.accounted_for_by_the_cause).dump() << ".\n\n";
   for (const CandidateConfirmation& c : d.confirmations) {
     md << "### " << c.candidate.label() << "\n\n" << c.candidate.parameter << " = " << fixed(c.value, 4) << ", 95 % [" << fixed(c.low, 4) << ", "
        << fixed(c.high, 4) << "] (" << c.interval_method << "); extended fit objective " << fixed(c.fit.json.value("objective", 0.0))
@@ -287,7 +291,7 @@ void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* far
 
   RunDatabase db(db_path);
   const nlohmann::ordered_json arguments = {{"params", o.params}, {"experiments", o.experiments}, {"candidates", o.candidates},
-                                            {"seeds", spec.seeds}, {"propagate", spec.propagate}, {"refit_max_evals", spec.refit_max_evals}};
+                                            {"seeds", spec.seeds}, {"propagate", spec.propagate}, {"refit_max_evals", spec.refit_max_evals}, {"refit_rivals", spec.refit_rivals}};
   const std::int64_t study = db.begin_study("diagnosis", calibration_name, arguments);
   Diagnosis d;
   try {
@@ -352,6 +356,9 @@ void add_diagnose_command(CLI::App& app, RunFarm* farm) {
       ->capture_default_str();
   cmd->add_option("--seeds", o->spec.seeds, "K seed pairs per experiment (default: the fit's)");
   cmd->add_option("--refit-max-evals", o->spec.refit_max_evals, "evaluations per extended fit")->capture_default_str();
+  cmd->add_flag("--refit-rivals", o->spec.refit_rivals,
+                "also refit side by side the alarmed candidates the cause accounts for, asking whether they account for it too "
+                "(an ambiguous verdict if so; a fit each, within the 3 refits)");
   cmd->add_flag("--no-propagate", o->no_propagate, "leave the fit's parameter uncertainty out of the signatures");
   cmd->add_flag("--plan", o->plan_only, "print the runs and the time it would take, and stop");
   add_threads_option(*cmd, o->spec.parallel_seeds, "seeds simulated at once (default: one per core); under mpirun, threads per worker rank");

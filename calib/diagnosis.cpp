@@ -240,6 +240,7 @@ nlohmann::ordered_json Diagnosis::to_json() const {
           {"alarms", alarms.to_json()},
           {"refitted", named},
           {"still_alarmed_after_the_cause", still_alarmed},
+          {"accounted_for_by_the_cause_not_refitted", accounted_for_by_the_cause},
           {"named_but_not_seen_by_the_calibration_set", not_seen_by_calibration},
           {"named_but_not_judged", not_judged},
           {"confirmations", conf},
@@ -330,6 +331,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         (c.seeds_left_out.empty() ? "" : " (" + std::to_string(c.seeds_left_out.size()) + " seed pair(s) left out of its derivative: a run failed)"));
   out.alarms = alarm_family(out.signatures, out.screening);
   std::vector<std::size_t> queue = alarmed_candidates(out.screening, out.alarms);
+  const std::vector<std::size_t> alarmed = queue;
 
   // 3. Each named candidate refitted on the calibration set and judged on the held-out experiments.
   std::vector<Experiment> calibration(experiments.begin(), experiments.begin() + static_cast<std::ptrdiff_t>(n_calibration));
@@ -576,44 +578,75 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       say("  still alarmed once it is taken: " + out.screening.scores[i].candidate.label() + " (LM " +
           number_text(std::round(score_test(r, J, out.screening.scores[i].sensitivity).statistic * 100) / 100) + ")");
   }
-  // A cause is taken; what still raises an alarm once it is, is refitted side by side (from the base
-  // fit, not on top of the cause), strongest first, while refits are left. Two extensions that
-  // soften the same curve both predict better (a size-dependent weakening taken for the wall's
-  // friction: results/diagnosis-power-study.md), so the held-out gain alone cannot choose; the
-  // challenger is the cause instead when, once it is taken, the cause no longer raises an alarm
-  // while it did raise one once the cause was taken (accounts_for, diagnosis_verdict.hpp). Until
-  // 2026-12-24 what was left was only listed, and a planted beta of +2 was named mu_wall.
+  // A cause is taken; a rival is refitted side by side (from the base fit, not on top of the
+  // cause), strongest first, while refits are left. Two extensions that soften the same curve both
+  // predict better (a size-dependent weakening taken for the wall's friction, a wall friction for a
+  // size exponent: results/diagnosis-power-study.md), so the held-out gain alone cannot choose.
+  // What decides is whether each, once taken, leaves the other alarmed (accounts_for,
+  // diagnosis_verdict.hpp): the one that accounts for the other, and not the reverse, is the cause;
+  // when both or neither do, the verdict is ambiguous. The rivals: what is still alarmed once the
+  // cause is taken; with spec.refit_rivals, also an alarmed candidate the cause accounts for, which
+  // may account for the cause as well. No cheaper test of that was found: at its linearised fit
+  // (the screening's directions, no run) a planted mu_wall took 28 % of alpha's score (55.8 to
+  // 40.0), where its refit took all of it (0.86). Until 2026-12-24 what was left was only listed:
+  // a planted beta of +2 was named mu_wall.
   std::set<std::size_t> challenged;
+  if (cause) challenged.insert(*cause);
+  for (const CauseSummary& s : summaries)  // refitted before the cause, predicting no better
+    for (std::size_t i : alarmed)
+      if (out.screening.scores[i].candidate.label() == s.label) challenged.insert(i);
+  auto next_rival = [&]() -> std::optional<std::size_t> {
+    for (std::size_t i : left)
+      if (!challenged.count(i)) return i;
+    if (spec.refit_rivals)
+      for (std::size_t i : alarmed)
+        if (!challenged.count(i)) return i;
+    return std::nullopt;
+  };
   while (cause && refits < diagnosis_max_refits) {
-    const auto next = std::find_if(left.begin(), left.end(), [&](std::size_t i) { return !challenged.count(i); });
-    if (next == left.end()) break;
-    const std::size_t challenger = *next;
-    challenged.insert(challenger);
-    queue.erase(std::remove(queue.begin(), queue.end(), challenger), queue.end());
-    say("still alarmed once " + out.screening.scores[*cause].candidate.label() + " is taken: " + out.screening.scores[challenger].candidate.label() +
-        "; refitting it side by side");
-    const std::optional<ModelParameters> extended = refit_and_judge(challenger);
+    const std::optional<std::size_t> next = next_rival();
+    if (!next) break;
+    const std::size_t rival = *next;
+    challenged.insert(rival);
+    queue.erase(std::remove(queue.begin(), queue.end(), rival), queue.end());
+    const bool left_by_cause = std::find(left.begin(), left.end(), rival) != left.end();
+    const std::string rival_label = out.screening.scores[rival].candidate.label();
+    say((left_by_cause ? "still alarmed once " + out.screening.scores[*cause].candidate.label() + " is taken: "
+                       : "alarmed, and accounted for by " + out.screening.scores[*cause].candidate.label() + ": ") +
+        rival_label + "; refitting it side by side");
+    const std::optional<ModelParameters> extended = refit_and_judge(rival);
     if (!extended) continue;
-    const auto [r, J] = once_taken(challenger, *extended);
+    const auto [r, J] = once_taken(rival, *extended);
     CauseSummary& incumbent = summary_of(*cause);
-    const ScoreTest left_of_incumbent = score_test(r, J, out.screening.scores[*cause].sensitivity);
-    const std::string lm = " (LM " + number_text(std::round(left_of_incumbent.statistic * 100) / 100) + ")";
-    if (accounts_for(out.screening, r, J, *cause)) {
-      say("  once it is taken " + incumbent.label + " no longer raises an alarm" + lm + ": it accounts for it, and is taken as the cause instead");
-      incumbent.accounted_for_by = out.screening.scores[challenger].candidate.label();
-      confirmation_of(*cause).accounted_for_by = incumbent.accounted_for_by;
+    const bool leaves_cause = !accounts_for(out.screening, r, J, *cause);
+    const ScoreTest cause_there = score_test(r, J, out.screening.scores[*cause].sensitivity);
+    say("  once it is taken " + incumbent.label + (leaves_cause ? " still raises an alarm" : " no longer raises an alarm") + " (LM " +
+        number_text(std::round(cause_there.statistic * 100) / 100) + ")");
+    if (left_by_cause && !leaves_cause) {
+      say("  it accounts for " + incumbent.label + ", and not the reverse: it is the cause instead");
+      incumbent.accounted_for_by = rival_label;
+      confirmation_of(*cause).accounted_for_by = rival_label;
       std::vector<std::size_t> among = queue;
       for (std::size_t i : left)
-        if (i != challenger && std::find(among.begin(), among.end(), i) == among.end()) among.push_back(i);
-      cause = challenger;
+        if (i != rival && std::find(among.begin(), among.end(), i) == among.end()) among.push_back(i);
+      cause = rival;
       left = still_alarmed(out.screening, r, J, among);
+    } else if (!left_by_cause && leaves_cause) {
+      say("  " + incumbent.label + " accounts for it, and not the reverse: it stays the cause");
+      summary_of(rival).accounted_for_by = incumbent.label;
+      confirmation_of(rival).accounted_for_by = incumbent.label;
     } else {
-      say("  " + incumbent.label + " still raises an alarm once it is taken" + lm + ": neither accounts for the other");
-      summary_of(challenger).beside = incumbent.label;
-      confirmation_of(challenger).beside = incumbent.label;
+      say(left_by_cause ? "  neither accounts for the other: ambiguous" : "  each accounts for the other: one signature on these data, ambiguous");
+      summary_of(rival).beside = incumbent.label;
+      summary_of(rival).accounts_for_beside = !left_by_cause;
+      confirmation_of(rival).beside = incumbent.label;
     }
   }
   for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());
+  if (cause)
+    for (std::size_t i : alarmed)
+      if (!challenged.count(i) && std::find(left.begin(), left.end(), i) == left.end())
+        out.accounted_for_by_the_cause.push_back(out.screening.scores[i].candidate.label());
   out.verdict = diagnosis_verdict(out.alarms, out.signatures, summaries, out.still_alarmed);
   return out;
 }

@@ -33,6 +33,11 @@ struct DiagnosisSpec {
   // Per extended fit: it starts from one Gauss-Newton step of the base parameters and the candidate
   // from the screening's derivatives; 0 keeps that step (its uncertainty from a Jacobian there).
   int refit_max_evals = 30;
+  // Also refit side by side the alarmed candidates that no longer alarm once the cause is taken,
+  // to ask whether they account for the cause as well (then: ambiguous). Off by default: each is a
+  // fit of its own (a profile for mu_wall or a count); where it mattered in the power study (a
+  // planted mu_wall taken for alpha) it cost two refits more. Within diagnosis_max_refits either way.
+  bool refit_rivals = false;
   double jacobian_step_relative = 0.10;  // as the fit's, so its Jacobian runs are reused
 };
 
@@ -80,6 +85,8 @@ struct Diagnosis {
   std::vector<std::string> not_seen_by_calibration;  // alarmed, but the calibration set cannot estimate them: not refitted
   std::vector<std::string> not_judged;           // "label: why": its extended fit or a prediction stopped on a failed run
   std::vector<std::string> still_alarmed;        // after the cause: candidates still alarmed (those refitted side by side among them)
+  std::vector<std::string> accounted_for_by_the_cause;  // alarmed, not once the cause is taken, and not refitted
+                                                        // (whether they account for it too: refit_rivals)
   std::vector<CandidateConfirmation> confirmations;
   DiagnosisVerdict verdict;
   std::vector<std::int64_t> run_ids;

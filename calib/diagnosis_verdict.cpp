@@ -87,16 +87,19 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
   for (const CauseSummary& c : named) {
     char text[640];
     if (c.confirmed && !c.accounted_for_by.empty()) {
-      std::snprintf(text, sizeof text, "%s predicts better too (chi2 %s to %s), but %s accounts for it: once that is taken %s no longer raises an alarm, while it still did once %s was taken",
-                    c.label.c_str(), g3(c.chi2_before).c_str(), g3(c.chi2_after).c_str(), c.accounted_for_by.c_str(), c.parameter.c_str(),
-                    c.parameter.c_str());
+      std::snprintf(text, sizeof text, "%s predicts better too (chi2 %s to %s), but %s accounts for it: once %s is taken %s no longer raises an alarm, and not the reverse",
+                    c.label.c_str(), g3(c.chi2_before).c_str(), g3(c.chi2_after).c_str(), c.accounted_for_by.c_str(), c.accounted_for_by.c_str(),
+                    c.label.c_str());
       unconfirmed += (unconfirmed.empty() ? "" : "; ") + std::string(text);
     } else if (c.confirmed) {
       std::snprintf(text, sizeof text, "%s = %s [%s, %s]; held-out misfit (chi2) from %s to %s (gain 95 %% [%s, %s]), curve rms %s %% to %s %%",
                     c.label.c_str(), g3(c.value).c_str(), g3(c.low).c_str(), g3(c.high).c_str(), g3(c.chi2_before).c_str(),
                     g3(c.chi2_after).c_str(), g3(c.gain_low).c_str(), g3(c.gain_high).c_str(), g3(c.curve_rms_before).c_str(),
                     g3(c.curve_rms_after).c_str());
-      causes += (causes.empty() ? "" : c.beside.empty() ? "; " : "; or ") + std::string(text);
+      causes += (causes.empty() ? "" : c.beside.empty() ? "; " : "; or ") + std::string(text) +
+                (c.beside.empty() ? ""
+                 : c.accounts_for_beside ? " (it and " + c.beside + " each account for the other: once either is taken the other no longer raises an alarm)"
+                                         : " (once either of it and " + c.beside + " is taken the other still raises an alarm)");
       (c.beside.empty() ? v.causes : v.alternatives).push_back(c.label);
     } else if (!c.failure.empty()) {
       unconfirmed += (unconfirmed.empty() ? "" : "; ") + c.label + " could not be judged (" + c.failure + "): not confirmed";
@@ -130,8 +133,8 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
     v.causes.clear();
     v.kind = "ambiguous";
     v.text = "a misfit that " + std::to_string(v.alternatives.size()) +
-             " candidates each explain, which these data cannot tell apart (each predicts the held-out data better, and once either is "
-             "taken the other still raises an alarm): " + causes + rest;
+             " candidates each explain, which these data cannot tell apart (each predicts the held-out data better, and neither alone "
+             "accounts for the other's misfit): " + causes + rest;
     return v;
   }
   // Only candidate scores alarmed, and none of them predicts the held-out data better: the

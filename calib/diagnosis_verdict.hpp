@@ -73,8 +73,10 @@ struct CauseSummary {
   bool seen_by_calibration = true;  // the calibration set can estimate its parameter (else it is not refitted)
   std::string failure{};  // its extended fit or a prediction stopped on a failed run (why): not judged
   // Confirmed but not the cause alone: the candidate that accounts for it (accounts_for), or the
-  // one taken first, beside which it also predicts better, neither accounting for the other.
+  // one taken first, beside which it also predicts better, neither accounting for the other alone:
+  // each leaves the other alarmed, or (accounts_for_beside) each accounts for the other.
   std::string accounted_for_by{}, beside{};
+  bool accounts_for_beside = false;
 };
 
 struct DiagnosisVerdict {
@@ -87,7 +89,7 @@ struct DiagnosisVerdict {
 // still_alarmed: candidates that still raise an alarm once the cause is taken (those among `named`
 // are said with their judgement, the others as not refitted).
 // Kinds: "cause" when a refitted candidate predicts better; "ambiguous" when one refitted side by
-// side with it predicts better too and neither accounts for the other (CauseSummary::beside);
+// side with it predicts better too and neither accounts for the other alone (CauseSummary::beside);
 // "no misfit" when nothing alarms, or
 // when only candidate scores alarm and every one of them, judged on held-out data, predicts no
 // better (an in-sample lean that cross-validation does not bear out); "unexplained" otherwise (a

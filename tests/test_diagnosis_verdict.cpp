@@ -121,6 +121,11 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   // Once the first is taken the truth still raises an alarm; once the truth is taken the first does not.
   CHECK_FALSE(ugm::accounts_for(s, once_fitted(r, with_direction(J, first)), with_direction(J, first), 1));
   CHECK(ugm::accounts_for(s, once_fitted(r, with_direction(J, truth)), with_direction(J, truth), 0));
+  // Two near copies, one signature on these data: each accounts for the other.
+  const Eigen::VectorXd copy = truth + 0.02 * unrelated;
+  const ugm::Screening copies = screening_of(r, J, {truth, copy});
+  CHECK(ugm::accounts_for(copies, once_fitted(r, with_direction(J, copy)), with_direction(J, copy), 0));
+  CHECK(ugm::accounts_for(copies, once_fitted(r, with_direction(J, truth)), with_direction(J, truth), 1));
   // Two effects, each of its own: neither accounts for the other.
   const Eigen::VectorXd two = noise - 2.0 * first - 2.0 * unrelated;
   const ugm::Screening two_effects = screening_of(two, J, {first, truth, unrelated});
@@ -153,6 +158,12 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   CHECK(both.text.find("contact base: mu_wall = 0.48 [0.48, 0.61]; held-out misfit (chi2) from 53.7 to 9.5") != std::string::npos);
   CHECK(both.text.find("; or weakening size-dependent: beta = 1.8 [1, 2.6]") != std::string::npos);
   CHECK(both.text.find("not refitted") == std::string::npos);  // refitted side by side, it is not listed as left unrefitted
+  // Each accounting for the other: ambiguous too, and said so.
+  challenger.accounts_for_beside = true;
+  const ugm::DiagnosisVerdict same = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {});
+  CHECK(same.kind == "ambiguous");
+  CHECK(same.text.find("each account for the other: once either is taken the other no longer raises an alarm") != std::string::npos);
+  challenger.accounts_for_beside = false;
   // One that predicts no better beside the cause leaves the cause standing.
   challenger.confirmed = false;
   const ugm::DiagnosisVerdict one = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {challenger.label});
