@@ -225,7 +225,8 @@ nlohmann::ordered_json CandidateConfirmation::to_json() const {
           {"held_out_chi2_gain_ci95", {gain_low, gain_high}},
           {"predicts_better", predicts_better()},
           {"accounted_for_by", accounted_for_by},
-          {"confirmed_beside", beside}};
+          {"confirmed_beside", beside},
+          {"each_accounts_for_the_other", each_accounts}};
 }
 
 nlohmann::ordered_json Diagnosis::to_json() const {
@@ -640,6 +641,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       summary_of(rival).beside = incumbent.label;
       summary_of(rival).accounts_for_beside = !left_by_cause;
       confirmation_of(rival).beside = incumbent.label;
+      confirmation_of(rival).each_accounts = !left_by_cause;
     }
   }
   for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());

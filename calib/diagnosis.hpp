@@ -69,10 +69,11 @@ struct CandidateConfirmation {
   std::vector<HeldOutComparison> held_out;
   double chi2_gain = 0.0, gain_low = 0.0, gain_high = 0.0;  // summed over the held-out experiments
   bool predicts_better() const;          // diagnosis_verdict.hpp's rule
-  // Where it predicts better but is not the cause (diagnosis_verdict.hpp's accounts_for): the label
-  // of the candidate refitted side by side that accounts for its alarm, or of the cause beside which
-  // it predicts better too, neither accounting for the other. Empty otherwise.
+  // Where it predicts better but is not the cause alone (diagnosis_verdict.hpp's accounts_for): the
+  // label of the candidate that accounts for its alarm and not the reverse, or of the cause beside
+  // which it predicts better too, neither or (each_accounts) each accounting for the other. Empty otherwise.
   std::string accounted_for_by, beside;
+  bool each_accounts = false;
   nlohmann::ordered_json to_json() const;
 };
 

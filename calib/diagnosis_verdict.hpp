@@ -48,13 +48,13 @@ std::vector<std::size_t> alarmed_candidates(const Screening& screening, const Al
 std::vector<std::size_t> still_alarmed(const Screening& screening, const Eigen::VectorXd& r, const Eigen::MatrixXd& J,
                                        const std::vector<std::size_t>& among);
 
-// Two extensions that soften the same curve both predict the held-out data better, and the one
-// taken first (the stronger score) leaves the other alarmed. The challenger accounts for the first
-// when, once it is taken, the first no longer raises an alarm: the first's misfit is a part of the
-// challenger's and not the reverse (the encompassing principle: Mizon and Richard, Econometrica 54,
-// 1986), so the challenger is the cause. r_at_challenger: every experiment's residuals at the
-// challenger's extended fit; J_with_challenger: the base directions and the challenger's; the test
-// is still_alarmed's, on the first alone.
+// Two extensions that soften the same curve both predict the held-out data better. A challenger
+// refitted side by side accounts for the first (the cause taken) when, once it is taken, the first
+// no longer raises an alarm. Asked both ways: the one that accounts for the other, and not the
+// reverse, is the cause (the encompassing principle: Mizon and Richard, Econometrica 54, 1986);
+// both or neither, and the data cannot tell them apart. r_at_challenger: every experiment's
+// residuals at the challenger's extended fit; J_with_challenger: the base directions and the
+// challenger's; the test is still_alarmed's, on the first alone.
 bool accounts_for(const Screening& screening, const Eigen::VectorXd& r_at_challenger, const Eigen::MatrixXd& J_with_challenger,
                   std::size_t first);
 
