@@ -230,7 +230,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
            : !c.accounted_for_by.empty() ? "predicts better, but " + c.accounted_for_by +
                                                ", refitted side by side, accounts for it (once that is taken this no longer raises an alarm, "
                                                "while that still did once this was taken): not the cause"
-           : !c.beside.empty()           ? "predicts better beside " + c.beside + ", neither accounting for the other's alarm: the verdict is ambiguous"
+           : !c.beside.empty()           ? "predicts better beside " + c.beside + ", " + (c.each_accounts ? "each" : "neither") +
+                                               " accounting for the other's alarm: the verdict is ambiguous"
                                          : std::string("predicts better, a cause"))
        << ".\n\n";
   }
@@ -249,7 +250,8 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
      << "- The alarmed candidates are refitted strongest first until one predicts the held-out data better (at most "
      << diagnosis_max_refits << " refits in all); what still raises an alarm once it is taken is refitted side by side from the base fit, "
         "and takes its place as the cause when, once it is taken, the first no longer raises an alarm (it accounts for the first's "
-        "misfit, and not the reverse).\n"
+        "misfit, and not the reverse); if each leaves the other alarmed, or (asked only with --refit-rivals, which refits the "
+        "alarmed candidates the cause accounts for too) each accounts for the other, the verdict is ambiguous.\n"
      << "- A dataset's provenance is never read.\n";
   return md.str();
 }
