@@ -623,7 +623,8 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const ScoreTest cause_there = score_test(r, J, out.screening.scores[*cause].sensitivity);
     say("  once it is taken " + incumbent.label + (leaves_cause ? " still raises an alarm" : " no longer raises an alarm") + " (LM " +
         number_text(std::round(cause_there.statistic * 100) / 100) + ")");
-    if (left_by_cause && !leaves_cause) {
+    const RivalStanding standing = rival_standing(left_by_cause, leaves_cause);
+    if (standing == RivalStanding::the_cause) {
       say("  it accounts for " + incumbent.label + ", and not the reverse: it is the cause instead");
       incumbent.accounted_for_by = rival_label;
       confirmation_of(*cause).accounted_for_by = rival_label;
@@ -632,16 +633,17 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         if (i != rival && std::find(among.begin(), among.end(), i) == among.end()) among.push_back(i);
       cause = rival;
       left = still_alarmed(out.screening, r, J, among);
-    } else if (!left_by_cause && leaves_cause) {
+    } else if (standing == RivalStanding::accounted_for) {
       say("  " + incumbent.label + " accounts for it, and not the reverse: it stays the cause");
       summary_of(rival).accounted_for_by = incumbent.label;
       confirmation_of(rival).accounted_for_by = incumbent.label;
     } else {
-      say(left_by_cause ? "  neither accounts for the other: ambiguous" : "  each accounts for the other: one signature on these data, ambiguous");
+      const bool each = standing == RivalStanding::each_accounts;
+      say(each ? "  each accounts for the other: one signature on these data, ambiguous" : "  neither accounts for the other: ambiguous");
       summary_of(rival).beside = incumbent.label;
-      summary_of(rival).accounts_for_beside = !left_by_cause;
+      summary_of(rival).accounts_for_beside = each;
       confirmation_of(rival).beside = incumbent.label;
-      confirmation_of(rival).each_accounts = !left_by_cause;
+      confirmation_of(rival).each_accounts = each;
     }
   }
   for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());

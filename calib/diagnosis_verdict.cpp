@@ -63,6 +63,11 @@ bool accounts_for(const Screening& s, const Eigen::VectorXd& r_at_challenger, co
   return still_alarmed(s, r_at_challenger, J_with_challenger, {first}).empty();
 }
 
+RivalStanding rival_standing(bool alarmed_once_cause_taken, bool cause_alarmed_once_taken) {
+  if (alarmed_once_cause_taken) return cause_alarmed_once_taken ? RivalStanding::neither_accounts : RivalStanding::the_cause;
+  return cause_alarmed_once_taken ? RivalStanding::accounted_for : RivalStanding::each_accounts;
+}
+
 bool predicts_better(double chi2_gain, double gain_low) { return chi2_gain > 0.0 && gain_low > 0.0; }
 
 nlohmann::ordered_json DiagnosisVerdict::to_json() const {

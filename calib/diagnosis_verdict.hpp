@@ -58,6 +58,13 @@ std::vector<std::size_t> still_alarmed(const Screening& screening, const Eigen::
 bool accounts_for(const Screening& screening, const Eigen::VectorXd& r_at_challenger, const Eigen::MatrixXd& J_with_challenger,
                   std::size_t first);
 
+// Where a rival that predicts better too stands, from the two encompassing tests: whether it was
+// still alarmed once the cause was taken, and whether the cause is once the rival is taken.
+// the_cause: it accounts for the cause, not the reverse; accounted_for: the reverse; otherwise the
+// data cannot tell them apart, each leaving the other alarmed or each accounting for the other.
+enum class RivalStanding { the_cause, accounted_for, neither_accounts, each_accounts };
+RivalStanding rival_standing(bool alarmed_once_cause_taken, bool cause_alarmed_once_taken);
+
 // An extension predicts better when the held-out chi2 falls by more than its seed noise: the 95 %
 // jackknife interval of the gain lies above zero. One that fits better but predicts no better is
 // not a cause.

@@ -132,6 +132,12 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   CHECK_FALSE(ugm::accounts_for(two_effects, once_fitted(two, with_direction(J, first)), with_direction(J, first), 2));
   CHECK_FALSE(ugm::accounts_for(two_effects, once_fitted(two, with_direction(J, unrelated)), with_direction(J, unrelated), 0));
 
+  // The standing of a rival from the two tests, both ways round.
+  CHECK(ugm::rival_standing(true, false) == ugm::RivalStanding::the_cause);
+  CHECK(ugm::rival_standing(false, true) == ugm::RivalStanding::accounted_for);
+  CHECK(ugm::rival_standing(true, true) == ugm::RivalStanding::neither_accounts);
+  CHECK(ugm::rival_standing(false, false) == ugm::RivalStanding::each_accounts);
+
   // The verdict names the one that accounts for the other, and says why the other is not the cause.
   ugm::AlarmFamily family;
   family.members.push_back({"a: the curve", 0.3, 0.6});
