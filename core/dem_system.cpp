@@ -128,7 +128,7 @@ void DemSystem::set_law_scale(double scale) {
 
 void DemSystem::forget_contact_histories() {
   for (auto& pair : pairs_) {
-    pair.max_overlap_m = 0.0;
+    pair.normal = NormalHistory{};
     pair.tangential_N.setZero();
     pair.tangential_stiffness = 0.0;
   }
@@ -249,16 +249,15 @@ DemSystem::WallTouch DemSystem::wall_contact(std::uint32_t i, int wall, double o
     const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
     const HertzMindlinResponse h = hertz_wall_laws_[i].evaluate(overlap, normal, relative_velocity, dt_s, contact.shear_m);
     contact.shear_m = h.shear_m;
-    contact.max_overlap_m = std::max(contact.max_overlap_m, overlap);
+    contact.normal.max_overlap_m = std::max(contact.normal.max_overlap_m, overlap);
     contact.normal_force_N = h.normal_force_N;
     contact.breaks = p.may_fracture[i] && failure_ &&
                      reaches_critical_force(h.normal_force_N, p.strength_factor[i], wall_radius_factor_[i], law_scale_);
     return {h.normal_force_N * normal + h.tangential_force_N, h.normal_force_N, contact.breaks};
   }
   const NormalLaw& law = wall_laws_[i];
-  const NormalResponse n = law.evaluate(overlap, NormalHistory{contact.max_overlap_m, contact.permanent_overlap_m, contact.permanent_for_kp});
-  contact.max_overlap_m = n.history.max_overlap_m;
-  contact.permanent_overlap_m = n.history.permanent_overlap_m, contact.permanent_for_kp = n.history.permanent_for_kp;
+  const NormalResponse n = law.evaluate(overlap, contact.normal);
+  contact.normal = n.history;
   contact.normal_force_N = n.force_N;
   const Eigen::Vector3d relative_velocity = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) - wall_velocity;
   const TangentialResponse t =
@@ -303,7 +302,7 @@ int DemSystem::pair_forces(double dt_s) {
         // resumes with its old shear; found by tracing the D packing (step 29, README).
         if (flags_of_pair[pk] != 0) {
           PairContact& c = pairs_[pk];
-          c.max_overlap_m = 0.0;
+          c.normal = NormalHistory{};
           c.tangential_N.setZero();
           c.tangential_stiffness = 0.0;
           c.normal_force_N = 0.0;
@@ -321,13 +320,12 @@ int DemSystem::pair_forces(double dt_s) {
         HertzPair& h = hertz_pairs_[pk];
         const HertzMindlinResponse hr = h.law.evaluate(reach - distance, normal, relative_velocity, dt_s, h.shear_m);
         h.shear_m = hr.shear_m;
-        c.max_overlap_m = std::max(c.max_overlap_m, reach - distance);
+        c.normal.max_overlap_m = std::max(c.normal.max_overlap_m, reach - distance);
         c.normal_force_N = normal_force = hr.normal_force_N;
         pair_force_on_i_[pk] = hr.normal_force_N * normal + hr.tangential_force_N;
       } else {
-        const NormalResponse nr = c.law.evaluate(reach - distance, NormalHistory{c.max_overlap_m, c.permanent_overlap_m, c.permanent_for_kp});
-        c.max_overlap_m = nr.history.max_overlap_m;
-        c.permanent_overlap_m = nr.history.permanent_overlap_m, c.permanent_for_kp = nr.history.permanent_for_kp;
+        const NormalResponse nr = c.law.evaluate(reach - distance, c.normal);
+        c.normal = nr.history;
         c.normal_force_N = normal_force = nr.force_N;
         const Eigen::Vector3d relative_velocity(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]);
         const TangentialResponse tr = tangential_.update_from_base({c.tangential_N, c.tangential_stiffness}, normal,
@@ -534,9 +532,9 @@ void DemSystem::step(double dt_s) {
 
 std::size_t DemSystem::contact_count() const {
   std::size_t count = 0;
-  for (const auto& c : pairs_) count += c.normal_force_N > 0.0 || c.max_overlap_m > 0.0;
+  for (const auto& c : pairs_) count += c.normal_force_N > 0.0 || c.normal.max_overlap_m > 0.0;
   for (const auto& wall : walls_)
-    for (const auto& c : wall) count += c.max_overlap_m > 0.0;
+    for (const auto& c : wall) count += c.normal.max_overlap_m > 0.0;
   return count;
 }
 
@@ -574,7 +572,7 @@ double DemSystem::elastic_energy_J() const {
       e += hertz_pairs_[k].law.elastic_energy_J(overlap, hertz_pairs_[k].shear_m);
       continue;
     }
-    e += c.law.elastic_energy_J(overlap, NormalHistory{c.max_overlap_m});
+    e += c.law.elastic_energy_J(overlap, c.normal);
     e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
   }
   for (const std::uint32_t i : engine_index_) {
@@ -587,7 +585,7 @@ double DemSystem::elastic_energy_J() const {
         e += hertz_wall_laws_[i].elastic_energy_J(overlaps[wall], c.shear_m);
         continue;
       }
-      e += wall_laws_[i].elastic_energy_J(overlaps[wall], NormalHistory{c.max_overlap_m});
+      e += wall_laws_[i].elastic_energy_J(overlaps[wall], c.normal);
       e += tangential_elastic_energy_J({c.tangential_N, c.tangential_stiffness});
     }
   }

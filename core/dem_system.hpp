@@ -155,15 +155,13 @@ class DemSystem {
   struct PairContact {
     NormalLaw law;
     double radius_factor;          // the failure law's factor of F_C at this R0 (Weibull: R0^(2-3/m))
-    double max_overlap_m = 0.0;
-    double permanent_overlap_m = NAN, permanent_for_kp = 0.0;  // NormalHistory's cache of h_p
+    NormalHistory normal{};        // h_max and its cached h_p (the law's history, kept whole)
     Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
     double tangential_stiffness = 0.0;
     double normal_force_N = 0.0;
   };
   struct WallContact {
-    double max_overlap_m = 0.0;
-    double permanent_overlap_m = NAN, permanent_for_kp = 0.0;  // NormalHistory's cache of h_p
+    NormalHistory normal{};
     Eigen::Vector3d tangential_N = Eigen::Vector3d::Zero();
     double tangential_stiffness = 0.0;
     double normal_force_N = 0.0;
