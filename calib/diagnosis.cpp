@@ -565,6 +565,15 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const std::string label = out.screening.scores[index].candidate.label();
     return *std::find_if(out.confirmations.begin(), out.confirmations.end(), [&](const CandidateConfirmation& c) { return c.candidate.label() == label; });
   };
+  // A rival's standing goes on both of its records, the summary the verdict reads and the
+  // confirmation the report and the JSON show.
+  auto set_standing = [&](std::size_t index, const std::string& accounted_for_by, const std::string& beside, bool each_accounts) {
+    CauseSummary& s = summary_of(index);
+    CandidateConfirmation& c = confirmation_of(index);
+    s.accounted_for_by = c.accounted_for_by = accounted_for_by;
+    s.beside = c.beside = beside;
+    s.each_accounts = c.each_accounts = each_accounts;
+  };
   std::optional<std::size_t> cause;
   std::vector<std::size_t> left;  // still alarmed once the cause is taken
   while (!queue.empty() && refits < diagnosis_max_refits && !cause) {
@@ -626,8 +635,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const RivalStanding standing = rival_standing(left_by_cause, leaves_cause);
     if (standing == RivalStanding::the_cause) {
       say("  it accounts for " + incumbent.label + ", and not the reverse: it is the cause instead");
-      incumbent.accounted_for_by = rival_label;
-      confirmation_of(*cause).accounted_for_by = rival_label;
+      set_standing(*cause, rival_label, "", false);
       std::vector<std::size_t> among = queue;
       for (std::size_t i : left)
         if (i != rival && std::find(among.begin(), among.end(), i) == among.end()) among.push_back(i);
@@ -635,15 +643,11 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       left = still_alarmed(out.screening, r, J, among);
     } else if (standing == RivalStanding::accounted_for) {
       say("  " + incumbent.label + " accounts for it, and not the reverse: it stays the cause");
-      summary_of(rival).accounted_for_by = incumbent.label;
-      confirmation_of(rival).accounted_for_by = incumbent.label;
+      set_standing(rival, incumbent.label, "", false);
     } else {
       const bool each = standing == RivalStanding::each_accounts;
       say(each ? "  each accounts for the other: one signature on these data, ambiguous" : "  neither accounts for the other: ambiguous");
-      summary_of(rival).beside = incumbent.label;
-      summary_of(rival).accounts_for_beside = each;
-      confirmation_of(rival).beside = incumbent.label;
-      confirmation_of(rival).each_accounts = each;
+      set_standing(rival, "", incumbent.label, each);
     }
   }
   for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());

@@ -103,7 +103,7 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
                     g3(c.curve_rms_after).c_str());
       causes += (causes.empty() ? "" : c.beside.empty() ? "; " : "; or ") + std::string(text) +
                 (c.beside.empty() ? ""
-                 : c.accounts_for_beside ? " (it and " + c.beside + " each account for the other: once either is taken the other no longer raises an alarm)"
+                 : c.each_accounts ? " (it and " + c.beside + " each account for the other: once either is taken the other no longer raises an alarm)"
                                          : " (once either of it and " + c.beside + " is taken the other still raises an alarm)");
       (c.beside.empty() ? v.causes : v.alternatives).push_back(c.label);
     } else if (!c.failure.empty()) {

@@ -81,9 +81,9 @@ struct CauseSummary {
   std::string failure{};  // its extended fit or a prediction stopped on a failed run (why): not judged
   // Confirmed but not the cause alone: the candidate that accounts for it (accounts_for), or the
   // one taken first, beside which it also predicts better, neither accounting for the other alone:
-  // each leaves the other alarmed, or (accounts_for_beside) each accounts for the other.
+  // each leaves the other alarmed, or (each_accounts) each accounts for the other.
   std::string accounted_for_by{}, beside{};
-  bool accounts_for_beside = false;
+  bool each_accounts = false;
 };
 
 struct DiagnosisVerdict {

@@ -165,11 +165,11 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   CHECK(both.text.find("; or weakening size-dependent: beta = 1.8 [1, 2.6]") != std::string::npos);
   CHECK(both.text.find("not refitted") == std::string::npos);  // refitted side by side, it is not listed as left unrefitted
   // Each accounting for the other: ambiguous too, and said so.
-  challenger.accounts_for_beside = true;
+  challenger.each_accounts = true;
   const ugm::DiagnosisVerdict same = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {});
   CHECK(same.kind == "ambiguous");
   CHECK(same.text.find("each account for the other: once either is taken the other no longer raises an alarm") != std::string::npos);
-  challenger.accounts_for_beside = false;
+  challenger.each_accounts = false;
   // One that predicts no better beside the cause leaves the cause standing.
   challenger.confirmed = false;
   const ugm::DiagnosisVerdict one = ugm::diagnosis_verdict(family, signatures, {taken_first, challenger}, {challenger.label});
