@@ -94,6 +94,27 @@ void draw_held_out(const CandidateConfirmation& c, const std::filesystem::path& 
   draw(f, dir);
 }
 
+// Two candidates fitted together: each held-out experiment's chi2 at the base fit, at each alone and
+// together (each bar from its own comparison with the joint fit, whose yardstick it shares).
+void draw_held_out_together(const JointConfirmation& j, const std::filesystem::path& dir, const std::string& stem) {
+  if (j.held_out.empty() || j.over_alone.size() != 2 || j.summary.members.size() != 2) return;
+  GnuplotFigure f;
+  f.name = stem + "_held_out_" + j.candidates[0].parameter + "_and_" + j.candidates[1].parameter;
+  if (!is_safe_file_stem(f.name)) return;
+  f.csv = "experiment,base,first_alone,second_alone,together\n";
+  for (std::size_t e = 0; e < j.held_out.size(); ++e)
+    f.csv += j.held_out[e].experiment + "," + fixed(j.held_out[e].before.chi2, 6) + "," + fixed(j.over_alone[0][e].before.chi2, 6) + "," +
+             fixed(j.over_alone[1][e].before.chi2, 6) + "," + fixed(j.held_out[e].after.chi2, 6) + "\n";
+  f.script_body = "set title " + gnuplot_string("held-out misfit (chi2): " + j.summary.members[0].label + " and " + j.summary.members[1].label) +
+                  " noenhanced font 'Sans,8'\n"
+                  "set ylabel 'chi2 against the seed and repetition noise'\nset style data histograms\nset style histogram cluster gap 1\n"
+                  "set style fill solid 0.6\nset yrange [0:*]\nset xtics noenhanced\nset key noenhanced\n"
+                  "plot " + gnuplot_string(f.name + ".csv") + " using 2:xtic(1) title 'base fit' lc rgb '#808080', '' using 3 title " +
+                  gnuplot_string(j.candidates[0].parameter + " alone") + " lc rgb '#5080c0', '' using 4 title " +
+                  gnuplot_string(j.candidates[1].parameter + " alone") + " lc rgb '#c08040', '' using 5 title 'together' lc rgb '#30a050'\n";
+  draw(f, dir);
+}
+
 // A profiled candidate's chi2 over its grid, the 95 % threshold above the best and the interval.
 void draw_profile(const CandidateConfirmation& c, const std::filesystem::path& dir, const std::string& stem) {
   GnuplotFigure f;
@@ -137,7 +158,7 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
         "the calibration set and is a cause only if it then predicts the held-out experiments (or, with several calibration experiments and none held out, each of them "
         "left out of both models' refits) better than the base fit by more than the seed noise (the 95 % jackknife interval of the chi2 gain above zero). A candidate still alarmed once "
         "the cause is taken is refitted side by side: it is the cause instead if, once it is taken, the first no longer raises an alarm; "
-        "if each leaves the other alarmed, the verdict is ambiguous and names both. calib/README.md gives the design and its references.\n\n";
+        "if each leaves the other alarmed, the two are fitted together, and both are causes when together they predict better than each alone (else the verdict is ambiguous and names both). calib/README.md gives the design and its references.\n\n";
   md << "## Signatures at the fit\n\n| experiment | group | statistic | dof | p | p (Holm, family) |\n|---|---|---|---|---|---|\n";
   std::size_t member = 0;
   for (const MisfitSignature& s : d.signatures)
@@ -235,6 +256,31 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
                                          : std::string("predicts better, a cause"))
        << ".\n\n";
   }
+  if (d.together) {
+    const JointConfirmation& j = *d.together;
+    const JointSummary& s = j.summary;
+    md << "### Fitted together: " << s.members[0].label << " and " << s.members[1].label << "\n\n"
+       << "Each predicted better alone and each left the other alarmed once it was taken: both may act.\n\n";
+    if (!s.not_fitted.empty()) md << "Not fitted together: " << s.not_fitted << ".\n\n";
+    else if (!s.failure.empty()) md << "Fitted together, not judged: " << s.failure << ".\n\n";
+    else {
+      for (const JointSummary::Member& m : s.members)
+        md << "- " << m.parameter << " = " << fixed(m.value, 4) << ", 95 % [" << fixed(m.low, 4) << ", " << fixed(m.high, 4) << "]\n";
+      md << "\nExtended fit objective " << fixed(j.fit.json.value("objective", 0.0)) << " over " << j.fit.json.value("dem_runs", 0)
+         << " runs (the linearised intervals of the joint fit; a count is held at its own fit's value).\n\n"
+         << "| held out | against | chi2 of it | chi2 together | gain 95 % |\n|---|---|---|---|---|\n";
+      for (const HeldOutComparison& h : j.held_out)
+        md << "| " << h.experiment << " | the base fit | " << fixed(h.before.chi2) << " | " << fixed(h.after.chi2) << " | [" << fixed(h.gain_low)
+           << ", " << fixed(h.gain_high) << "] |\n";
+      for (std::size_t k = 0; k < j.over_alone.size() && k < s.members.size(); ++k)
+        for (const HeldOutComparison& h : j.over_alone[k])
+          md << "| " << h.experiment << " | " << s.members[k].label << " alone | " << fixed(h.before.chi2) << " | " << fixed(h.after.chi2) << " | ["
+             << fixed(h.gain_low) << ", " << fixed(h.gain_high) << "] |\n";
+      md << "\nTogether they " << (s.better_than_each() ? "predict better than the base fit and than each alone: both are causes"
+                                                          : "do not predict better than each alone: the verdict stays ambiguous")
+         << ".\n\n";
+    }
+  }
   md << "\n## Decisions this report rests on\n\n"
      << "- The screening and the extended fits use the fit's objective with the sieves added wherever a repetition has both sieve "
         "analyses (a fragment rule shows nowhere else); the held-out misfit is the signature's chi2 summed over its groups, without "
@@ -250,8 +296,10 @@ std::string markdown(const Diagnosis& d, const nlohmann::ordered_json& head, con
      << "- The alarmed candidates are refitted strongest first until one predicts the held-out data better (at most "
      << diagnosis_max_refits << " refits in all); what still raises an alarm once it is taken is refitted side by side from the base fit, "
         "and takes its place as the cause when, once it is taken, the first no longer raises an alarm (it accounts for the first's "
-        "misfit, and not the reverse); if each leaves the other alarmed, or (asked only with --refit-rivals, which refits the "
-        "alarmed candidates the cause accounts for too) each accounts for the other, the verdict is ambiguous.\n"
+        "misfit, and not the reverse); if each accounts for the other (asked only with --refit-rivals, which refits the "
+        "alarmed candidates the cause accounts for too), the verdict is ambiguous; if each leaves the other alarmed, the two are "
+        "fitted together (a refit more) and are both causes when together they predict the held-out data better than each alone, "
+        "the verdict ambiguous otherwise.\n"
      << "- A dataset's provenance is never read.\n";
   return md.str();
 }
@@ -322,6 +370,11 @@ void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* far
       write_file_atomically(dir / (fit_stem + ".json"), c.fit.json.dump(2) + "\n");
       fits.push_back((dir / (fit_stem + ".json")).string());
     }
+    if (d.together && d.together->summary.not_fitted.empty() && d.together->summary.failure.empty()) {
+      const std::string fit_stem = stem + "_fit_" + d.together->candidates[0].parameter + "_and_" + d.together->candidates[1].parameter;
+      write_file_atomically(dir / (fit_stem + ".json"), d.together->fit.json.dump(2) + "\n");
+      fits.push_back((dir / (fit_stem + ".json")).string());
+    }
     out["extended_fit_files"] = fits;
     write_file_atomically(dir / (stem + ".json"), out.dump(2) + "\n");
     write_file_atomically(dir / (stem + ".md"), markdown(d, head, plan));
@@ -331,6 +384,7 @@ void run(const DiagnoseOptions& o, const std::string& command_line, RunFarm* far
       if (!c.held_out.empty()) draw_held_out(c, dir, stem);
       draw_profile(c, dir, stem);
     }
+    if (d.together) draw_held_out_together(*d.together, dir, stem);
   } catch (const std::exception& error) {
     db.finish_study(study, "failed", {{"error", std::string("results not written: ") + error.what()}});
     throw;

@@ -229,6 +229,33 @@ nlohmann::ordered_json CandidateConfirmation::to_json() const {
           {"each_accounts_for_the_other", each_accounts}};
 }
 
+nlohmann::ordered_json JointConfirmation::to_json() const {
+  nlohmann::ordered_json labels = nlohmann::ordered_json::array(), parameters = nlohmann::ordered_json::object(),
+                         rows = nlohmann::ordered_json::array(), alone = nlohmann::ordered_json::object();
+  for (const Candidate& c : candidates) labels.push_back(c.label());
+  for (const JointSummary::Member& m : summary.members) {
+    parameters[m.parameter] = {{"value", m.value}, {"ci95", {m.low, m.high}}};
+    alone[m.label] = {{"held_out_chi2_alone", m.chi2_alone}, {"chi2_gain_over_it", m.gain_over_alone}, {"chi2_gain_over_it_ci95", {m.gain_low, m.gain_high}}};
+  }
+  for (const HeldOutComparison& h : held_out) rows.push_back(h.to_json());
+  for (std::size_t i = 0; i < over_alone.size() && i < summary.members.size(); ++i) {
+    nlohmann::ordered_json per = nlohmann::ordered_json::array();
+    for (const HeldOutComparison& h : over_alone[i]) per.push_back(h.to_json());
+    alone[summary.members[i].label]["held_out"] = per;
+  }
+  return {{"candidates", labels},
+          {"not_fitted", summary.not_fitted},
+          {"not_judged", summary.failure},
+          {"parameters", parameters},
+          {"extended_fit_objective", fit.json.value("objective", 0.0)},
+          {"extended_fit_runs", fit.json.value("dem_runs", 0)},
+          {"held_out", rows},
+          {"held_out_chi2", {{"base", summary.chi2_before}, {"together", summary.chi2_after}}},
+          {"held_out_chi2_gain_ci95", {summary.gain_low, summary.gain_high}},
+          {"against_each_alone", alone},
+          {"better_than_each_alone", summary.better_than_each()}};
+}
+
 nlohmann::ordered_json Diagnosis::to_json() const {
   nlohmann::ordered_json sig = nlohmann::ordered_json::array(), conf = nlohmann::ordered_json::array();
   for (const MisfitSignature& s : signatures) sig.push_back(s.to_json());
@@ -245,6 +272,7 @@ nlohmann::ordered_json Diagnosis::to_json() const {
           {"named_but_not_seen_by_the_calibration_set", not_seen_by_calibration},
           {"named_but_not_judged", not_judged},
           {"confirmations", conf},
+          {"fitted_together", together ? together->to_json() : nlohmann::ordered_json(nullptr)},
           {"runs_simulated", runs_simulated},
           {"runs_reused", runs_reused}};
 }
@@ -339,6 +367,18 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   std::vector<CauseSummary> summaries;
   int refits = 0;
   std::optional<JointObjective> calibration_objective;  // the calibration set alone: a count's profile must not see the held-out data
+  auto extended_fit_spec = [&]() {
+    FitSpec fs;
+    fs.fit = fit.fitted;
+    fs.search_instrument = true;  // the record read at each point: an extended fit's own instrument parameter, or one a fit given to diagnose found
+    fs.seeds = K;
+    fs.objective = objective_spec;
+    fs.run = spec.run;
+    fs.parallel_seeds = spec.parallel_seeds;
+    fs.max_evals = spec.refit_max_evals;
+    fs.jacobian_step_relative = spec.jacobian_step_relative;
+    return fs;
+  };
   // Refits one candidate on the calibration set and judges it on the held-out experiments (its
   // summary and confirmation recorded); returns its extended fit when it predicts better.
   auto refit_and_judge = [&](const std::size_t index) -> std::optional<ModelParameters> {
@@ -399,15 +439,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     out.named.push_back(c.label());
     say("named: " + c.label() + "; refitting it with " + nlohmann::json(fit.fitted).dump() + " on the calibration set");
     ModelParameters start = step_start(calibration_row_set, true);
-    FitSpec fs;
-    fs.fit = fit.fitted;
-    fs.search_instrument = true;  // the record read at each point: an extended fit's own instrument parameter, or one a fit given to diagnose found
-    fs.seeds = K;
-    fs.objective = objective_spec;
-    fs.run = spec.run;
-    fs.parallel_seeds = spec.parallel_seeds;
-    fs.max_evals = spec.refit_max_evals;
-    fs.jacobian_step_relative = spec.jacobian_step_relative;
+    FitSpec fs = extended_fit_spec();
     const bool whole_number = is_whole_number_parameter(c.parameter);
     if (is_profiled_parameter(c.parameter)) {
       // One linear step from the base undershoots a saturating effect (a count) and stops short on a
@@ -545,15 +577,17 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     if (!cause) return std::nullopt;
     return extended;
   };
-  // Every experiment's residuals at a candidate's extended fit (runs recorded by its fit and its
-  // predictions), with the base directions and the candidate's: what is left once it is taken.
-  auto once_taken = [&](const std::size_t index, const ModelParameters& extended) {
-    const CandidateScore& score = out.screening.scores[index];
+  // Every experiment's residuals at the extended fit of candidates taken (runs recorded by its fit and
+  // its predictions), with the base directions and theirs: what is left once they are taken.
+  auto once_taken = [&](const std::vector<std::size_t>& taken, const ModelParameters& extended) {
     std::optional<JointObjective> reread;  // an instrument cause reads the record anew
-    if (score.candidate.role == "instrument") reread.emplace(objective.read_as(extended));
+    for (std::size_t index : taken)
+      if (out.screening.scores[index].candidate.role == "instrument" && !reread) reread.emplace(objective.read_as(extended));
     const Residuals& at_extended = (reread ? *reread : objective).evaluate(extended, landed, reread.has_value()).residuals;
-    Eigen::MatrixXd J(out.screening.base_directions.rows(), out.screening.base_directions.cols() + 1);
-    J << out.screening.base_directions, score.sensitivity;
+    const Eigen::Index base_columns = out.screening.base_directions.cols();
+    Eigen::MatrixXd J(out.screening.base_directions.rows(), base_columns + static_cast<Eigen::Index>(taken.size()));
+    J.leftCols(base_columns) = out.screening.base_directions;
+    for (std::size_t k = 0; k < taken.size(); ++k) J.col(base_columns + static_cast<Eigen::Index>(k)) = out.screening.scores[taken[k]].sensitivity;
     const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(at_extended.values.data(), static_cast<Eigen::Index>(at_extended.values.size()));
     return std::make_pair(r, J);
   };
@@ -574,6 +608,90 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     s.beside = c.beside = beside;
     s.each_accounts = c.each_accounts = each_accounts;
   };
+  // Two confirmed candidates that each leave the other alarmed may both act (two defects at once,
+  // each with its own signature): their extensions fitted together on the calibration set, from the
+  // first's extended fit with the second's variant added at its own fit's value (a count held
+  // there), and judged on the held-out experiments against the base fit and against each alone, on
+  // the same seeds. Only where experiments are held out: a leave-one-out of the pair would take two
+  // refits more per calibration experiment. (Until 2026-12-25 such a pair was only called
+  // ambiguous: a seating offset and a fragment rule planted together were "cannot tell apart".)
+  auto refit_together = [&](const std::size_t first, const std::size_t second) {
+    JointConfirmation joint;
+    const std::size_t pair[2] = {first, second};
+    for (std::size_t i : pair) {
+      const CandidateConfirmation& alone = confirmation_of(i);
+      joint.candidates.push_back(alone.candidate);
+      joint.summary.members.push_back({alone.candidate.label(), alone.candidate.parameter, alone.value, alone.low, alone.high});
+    }
+    const Candidate& a = joint.candidates[0];
+    const Candidate& b = joint.candidates[1];
+    if (a.role == b.role && a.variant != b.variant)
+      joint.summary.not_fitted = "both are variants of the " + a.role + " model, which takes one at a time";
+    else if (n_calibration == experiments.size())
+      joint.summary.not_fitted = "no experiment is held out to judge them together on";
+    else if (refits >= diagnosis_max_refits)
+      joint.summary.not_fitted = "no refit left (at most " + std::to_string(diagnosis_max_refits) + " in all)";
+    if (!joint.summary.not_fitted.empty()) {
+      say("  not fitted together: " + joint.summary.not_fitted);
+      out.together = std::move(joint);
+      return;
+    }
+    ++refits;
+    say("fitting " + a.label() + " and " + b.label() + " together on the calibration set");
+    FitSpec fs = extended_fit_spec();
+    fs.start = with_candidate_variant(confirmation_of(first).fit.best, b);
+    fs.start.set(b.parameter, confirmation_of(second).value);
+    for (const Candidate& c : joint.candidates)
+      if (!is_whole_number_parameter(c.parameter)) fs.fit.push_back(c.parameter);
+    joint.over_alone.resize(2);
+    try {
+      joint.fit = run_fit(database, calibration, fs);
+      out.runs_simulated += joint.fit.runs_simulated, out.runs_reused += joint.fit.runs_reused;
+      for (const auto& id : joint.fit.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+      for (JointSummary::Member& m : joint.summary.members) {
+        const auto& row = joint.fit.json["parameters"][m.parameter];
+        if (!row.is_object() || !row.value("fitted", false)) continue;  // a count: held at its own fit's value and interval
+        m.value = row["value"].get<double>();
+        if (row["ci95"].is_array()) m.low = row["ci95"][0].get<double>(), m.high = row["ci95"][1].get<double>();
+      }
+      double half_squared = 0.0, alone_half_squared[2] = {0.0, 0.0};
+      for (std::size_t e = n_calibration; e < experiments.size(); ++e) {
+        say("predicting " + experiments[e].id + " with both");
+        SeedRuns after = simulate_seed_pairs(database, experiments[e], joint.fit.best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+        landed(after);
+        const Experiment read_together = as_read_by(experiments[e], joint.fit.best);
+        joint.held_out.push_back(compare_held_out(as_read_by(experiments[e], fit.parameters), read_together, objective_spec, base.runs[e].runs,
+                                                  after.runs, out.calibration));
+        const HeldOutComparison& h = joint.held_out.back();
+        joint.summary.chi2_before += h.before.chi2, joint.summary.chi2_after += h.after.chi2;
+        half_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+        for (std::size_t k = 0; k < 2; ++k) {
+          const ModelParameters& alone_best = confirmation_of(pair[k]).fit.best;
+          SeedRuns alone = simulate_seed_pairs(database, experiments[e], alone_best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
+          landed(alone);
+          joint.over_alone[k].push_back(compare_held_out(as_read_by(experiments[e], alone_best), read_together, objective_spec, alone.runs,
+                                                         after.runs, out.calibration));
+          const HeldOutComparison& o = joint.over_alone[k].back();
+          JointSummary::Member& m = joint.summary.members[k];
+          m.chi2_alone += o.before.chi2, m.gain_over_alone += o.chi2_gain;
+          alone_half_squared[k] += std::pow(0.5 * (o.gain_high - o.gain_low), 2);
+        }
+      }
+      const double gain = joint.summary.chi2_before - joint.summary.chi2_after;
+      joint.summary.gain_low = gain - std::sqrt(half_squared), joint.summary.gain_high = gain + std::sqrt(half_squared);
+      for (std::size_t k = 0; k < 2; ++k) {
+        JointSummary::Member& m = joint.summary.members[k];
+        m.gain_low = m.gain_over_alone - std::sqrt(alone_half_squared[k]), m.gain_high = m.gain_over_alone + std::sqrt(alone_half_squared[k]);
+      }
+      say(std::string("  together: held-out chi2 ") + number_text(joint.summary.chi2_before) + " -> " + number_text(joint.summary.chi2_after) +
+          " (" + a.label() + " alone " + number_text(joint.summary.members[0].chi2_alone) + ", " + b.label() + " alone " +
+          number_text(joint.summary.members[1].chi2_alone) + "): " + (joint.summary.better_than_each() ? "better than each alone" : "not better than each alone"));
+    } catch (const std::runtime_error& failed) {
+      joint.summary.failure = failed.what();
+      say("  fitted together, not judged: " + joint.summary.failure);
+    }
+    out.together = std::move(joint);
+  };
   std::optional<std::size_t> cause;
   std::vector<std::size_t> left;  // still alarmed once the cause is taken
   while (!queue.empty() && refits < diagnosis_max_refits && !cause) {
@@ -582,7 +700,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     const std::optional<ModelParameters> extended = refit_and_judge(index);
     if (!extended) continue;
     cause = index;
-    const auto [r, J] = once_taken(index, *extended);
+    const auto [r, J] = once_taken({index}, *extended);
     left = still_alarmed(out.screening, r, J, queue);
     for (std::size_t i : left)
       say("  still alarmed once it is taken: " + out.screening.scores[i].candidate.label() + " (LM " +
@@ -626,7 +744,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
         rival_label + "; refitting it side by side");
     const std::optional<ModelParameters> extended = refit_and_judge(rival);
     if (!extended) continue;
-    const auto [r, J] = once_taken(rival, *extended);
+    const auto [r, J] = once_taken({rival}, *extended);
     CauseSummary& incumbent = summary_of(*cause);
     const bool leaves_cause = !accounts_for(out.screening, r, J, *cause);
     const ScoreTest cause_there = score_test(r, J, out.screening.scores[*cause].sensitivity);
@@ -646,8 +764,20 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
       set_standing(rival, incumbent.label, "", false);
     } else {
       const bool each = standing == RivalStanding::each_accounts;
-      say(each ? "  each accounts for the other: one signature on these data, ambiguous" : "  neither accounts for the other: ambiguous");
+      say(each ? "  each accounts for the other: one signature on these data, ambiguous" : "  neither accounts for the other: both act, or these data cannot tell them apart");
       set_standing(rival, "", incumbent.label, each);
+      if (!each && !out.together) {
+        refit_together(*cause, rival);
+        if (out.together->summary.better_than_each()) {
+          // Both taken: what is left is asked again at their joint fit, both directions projected out.
+          const auto [r_both, J_both] = once_taken({*cause, rival}, out.together->fit.best);
+          std::vector<std::size_t> among;
+          for (std::size_t i : left)
+            if (i != rival) among.push_back(i);
+          left = still_alarmed(out.screening, r_both, J_both, among);
+          for (std::size_t i : left) say("  still alarmed once both are taken: " + out.screening.scores[i].candidate.label());
+        }
+      }
     }
   }
   for (std::size_t i : left) out.still_alarmed.push_back(out.screening.scores[i].candidate.label());
@@ -655,7 +785,8 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     for (std::size_t i : alarmed)
       if (!challenged.count(i) && std::find(left.begin(), left.end(), i) == left.end())
         out.accounted_for_by_the_cause.push_back(out.screening.scores[i].candidate.label());
-  out.verdict = diagnosis_verdict(out.alarms, out.signatures, summaries, out.still_alarmed);
+  out.verdict = diagnosis_verdict(out.alarms, out.signatures, summaries, out.still_alarmed,
+                                  out.together ? std::optional<JointSummary>(out.together->summary) : std::nullopt);
   return out;
 }
 

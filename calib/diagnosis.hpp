@@ -77,6 +77,17 @@ struct CandidateConfirmation {
   nlohmann::ordered_json to_json() const;
 };
 
+// Two candidates confirmed side by side, each leaving the other alarmed, fitted together
+// (diagnosis_verdict.hpp's JointSummary decides what that shows). Empty fit where they were not.
+struct JointConfirmation {
+  std::vector<Candidate> candidates;        // the cause taken first, then its rival
+  FitResult fit;                            // both extensions and the base parameters, on the calibration set
+  std::vector<HeldOutComparison> held_out;  // against the base fit
+  std::vector<std::vector<HeldOutComparison>> over_alone;  // per candidate: against its extended fit alone
+  JointSummary summary;
+  nlohmann::ordered_json to_json() const;
+};
+
 struct Diagnosis {
   std::vector<std::string> calibration, held_out;
   std::vector<MisfitSignature> signatures;       // per experiment, in order
@@ -89,6 +100,7 @@ struct Diagnosis {
   std::vector<std::string> accounted_for_by_the_cause;  // alarmed, not once the cause is taken, and not refitted
                                                         // (whether they account for it too: refit_rivals)
   std::vector<CandidateConfirmation> confirmations;
+  std::optional<JointConfirmation> together;     // the pair that each left the other alarmed, fitted together (or why not)
   DiagnosisVerdict verdict;
   std::vector<std::int64_t> run_ids;
   int runs_simulated = 0, runs_reused = 0;

@@ -70,12 +70,19 @@ RivalStanding rival_standing(bool alarmed_once_cause_taken, bool cause_alarmed_o
 
 bool predicts_better(double chi2_gain, double gain_low) { return chi2_gain > 0.0 && gain_low > 0.0; }
 
+bool JointSummary::better_than_each() const {
+  if (!failure.empty() || !not_fitted.empty() || members.size() < 2) return false;
+  if (!predicts_better(chi2_before - chi2_after, gain_low)) return false;
+  return std::all_of(members.begin(), members.end(), [](const Member& m) { return predicts_better(m.gain_over_alone, m.gain_low); });
+}
+
 nlohmann::ordered_json DiagnosisVerdict::to_json() const {
   return {{"kind", kind}, {"text", text}, {"causes", causes}, {"alternatives", alternatives}};
 }
 
 DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
-                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed) {
+                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed,
+                                   const std::optional<JointSummary>& together) {
   DiagnosisVerdict v;
   auto g3 = [](double x) { return number_text(std::round(x * 1000) / 1000); };
   if (!family.any()) {
@@ -125,21 +132,48 @@ DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<
     std::string left;
     for (const std::string& l : still_alarmed)
       if (std::none_of(named.begin(), named.end(), [&](const CauseSummary& c) { return c.label == l; })) left += (left.empty() ? "" : ", ") + l;
-    const std::string rest = (unconfirmed.empty() ? "" : "; not a cause: " + unconfirmed) +
-                             (left.empty() ? "" : "; still beyond the noise once it is taken, not refitted: " + left);
+    auto rest_once = [&](const std::string& taken) {
+      return (unconfirmed.empty() ? "" : "; not a cause: " + unconfirmed) +
+             (left.empty() ? "" : "; still beyond the noise once " + taken + ", not refitted: " + left);
+    };
+    const std::string rest = rest_once("it is taken");
     if (v.alternatives.empty()) {
       v.kind = "cause";
       v.text = "cause: " + causes + rest;
       return v;
     }
     // A candidate refitted side by side predicts better too and neither accounts for the other's
-    // alarm: the data cannot tell them apart (or both act). Naming one would be a guess.
+    // alarm: both act, or the data cannot tell them apart. Fitted together, they are both causes
+    // when the joint extension predicts better than each alone; otherwise naming one would be a guess.
     v.alternatives.insert(v.alternatives.begin(), v.causes.begin(), v.causes.end());
     v.causes.clear();
+    if (together && together->better_than_each() && v.alternatives.size() == together->members.size()) {
+      std::string values, over;
+      for (const JointSummary::Member& m : together->members) {
+        values += (values.empty() ? "" : " and ") + m.label + " = " + g3(m.value) + " [" + g3(m.low) + ", " + g3(m.high) + "]";
+        over += (over.empty() ? "" : "; ") + m.label + " alone " + g3(m.chi2_alone) + " (gain 95 % [" + g3(m.gain_low) + ", " + g3(m.gain_high) + "])";
+        v.causes.push_back(m.label);
+      }
+      v.alternatives.clear();
+      v.kind = "cause";
+      v.text = "causes acting together: " + values + ", fitted together; held-out misfit (chi2) from " + g3(together->chi2_before) + " to " +
+               g3(together->chi2_after) + " (gain 95 % [" + g3(together->gain_low) + ", " + g3(together->gain_high) +
+               "]), better than either alone (" + over + "); each leaves the other alarmed once it is taken" + rest_once("both are taken");
+      return v;
+    }
+    std::string joint;
+    if (together && !together->not_fitted.empty()) joint = "; not fitted together: " + together->not_fitted;
+    else if (together && !together->failure.empty()) joint = "; fitted together, not judged: " + together->failure;
+    else if (together) {
+      std::string over;
+      for (const JointSummary::Member& m : together->members)
+        over += (over.empty() ? "" : "; ") + m.label + " alone " + g3(m.chi2_alone) + " (gain 95 % [" + g3(m.gain_low) + ", " + g3(m.gain_high) + "])";
+      joint = "; fitted together they predict no better than each alone (held-out chi2 " + g3(together->chi2_after) + "; " + over + ")";
+    }
     v.kind = "ambiguous";
     v.text = "a misfit that " + std::to_string(v.alternatives.size()) +
              " candidates each explain, which these data cannot tell apart (each predicts the held-out data better, and neither alone "
-             "accounts for the other's misfit): " + causes + rest;
+             "accounts for the other's misfit): " + causes + joint + rest;
     return v;
   }
   // Only candidate scores alarmed, and none of them predicts the held-out data better: the

@@ -4,6 +4,7 @@
 // The command line only renders what is decided here.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,23 @@ struct CauseSummary {
   bool each_accounts = false;
 };
 
+// Two candidates that each leave the other alarmed may both act. Their extensions fitted together
+// on the calibration set, judged on the held-out experiments against the base fit and against each
+// alone: both are causes when the joint extension predicts better than each alone (the rule of
+// predicts_better on the gain over it), and the data cannot tell them apart when it does not.
+struct JointSummary {
+  struct Member {
+    std::string label, parameter;
+    double value = 0.0, low = 0.0, high = 0.0;  // fitted together
+    double chi2_alone = 0.0, gain_over_alone = 0.0, gain_low = 0.0, gain_high = 0.0;  // the held-out chi2 of it alone, and the joint's gain over it
+  };
+  std::vector<Member> members;  // the cause taken first, then its rival
+  double chi2_before = 0.0, chi2_after = 0.0, gain_low = 0.0, gain_high = 0.0;  // against the base fit
+  std::string failure{};  // its fit or a prediction stopped on a failed run (why): not judged
+  std::string not_fitted{};  // why the two were not fitted together (one role's two variants, no refit left, nothing held out)
+  bool better_than_each() const;  // predicts better than the base and than each alone
+};
+
 struct DiagnosisVerdict {
   std::string kind;  // "no misfit", "cause", "ambiguous", "unexplained"
   std::string text;  // one paragraph
@@ -95,13 +113,17 @@ struct DiagnosisVerdict {
 };
 // still_alarmed: candidates that still raise an alarm once the cause is taken (those among `named`
 // are said with their judgement, the others as not refitted).
-// Kinds: "cause" when a refitted candidate predicts better; "ambiguous" when one refitted side by
-// side with it predicts better too and neither accounts for the other alone (CauseSummary::beside);
+// Kinds: "cause" when a refitted candidate predicts better, or two fitted together predict better
+// than each alone (JointSummary); "ambiguous" when one refitted side by side with it predicts better
+// too and neither accounts for the other alone (CauseSummary::beside), and together they do not;
 // "no misfit" when nothing alarms, or
 // when only candidate scores alarm and every one of them, judged on held-out data, predicts no
 // better (an in-sample lean that cross-validation does not bear out); "unexplained" otherwise (a
 // signature group beyond the noise, or alarms with nothing held out to judge them on).
+// together: the pair of an ambiguous verdict that each left the other alarmed, fitted together (or
+// why not): "cause" naming both when their joint extension predicts better than each alone.
 DiagnosisVerdict diagnosis_verdict(const AlarmFamily& family, const std::vector<MisfitSignature>& signatures,
-                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed = {});
+                                   const std::vector<CauseSummary>& named, const std::vector<std::string>& still_alarmed = {},
+                                   const std::optional<JointSummary>& together = std::nullopt);
 
 }  // namespace ugm

@@ -189,6 +189,56 @@ TEST_CASE("diagnose names a planted fragment rule (a share of fragments one siev
   CHECK(cause.fit.best.fragments == "split");
 }
 
+TEST_CASE("diagnose finds a planted seating offset and a planted fragment rule together: each leaves the other alarmed, and fitted together they hold both values and predict better than either alone", "[diagnosis][simulation]") {
+  // Two defects at once, each with its own signature: the record's zero 1 mm off (the curve) and
+  // fragments a sieve further down (the graded mix's sieves). Each alone predicts the held-out graded
+  // mix better, and once either is taken the other still raises an alarm; before 2026-12-25 that was
+  // only "ambiguous". Measured when written (this change on 2b7b7b4, the same data made by the
+  // command line: these fixtures, seeds and K = 4): the fragment rule named first (LM 331), the
+  // offset still alarmed once it is taken (LM 218) and the fragment rule once the offset is (LM 340);
+  // together next_sieve_share = 0.267 [0.072, 0.462] and seating_offset_mm = 0.721 [0.11, 1.331];
+  // held-out chi2 398 to 73.6, where the fragment rule alone gave 238 and the offset alone 198 (gains
+  // over them [113, 230] and [74.6, 168]); nothing alarmed once both are taken. At an offset of 0.6
+  // the pair is named too, but the offset comes out 0.334 [0.121, 0.548] (the base fit took part of it
+  // into E); at 0.3 together they predict no better than the fragment rule alone (45.0 and 42.2), and
+  // the verdict stays ambiguous.
+  const fs::path dir = ugm::test::scratch("diagnosis_two_effects");
+  ugm::SynthSpec truth = ugm::default_synth_spec(4);
+  truth.parameters.instrument = "miscalibrated";
+  truth.parameters.set("seating_offset_mm", 1.0);
+  truth.parameters.fragments = "split";
+  truth.parameters.set("next_sieve_share", 0.4);
+  const auto [graded, spheres, fit, spec] = planted_case(dir, truth);
+  const ugm::Diagnosis d = ugm::diagnose(dir / "runs.sqlite", fit, {graded, spheres}, spec);
+  INFO(d.verdict.text);
+  const std::string offset = "instrument miscalibrated: seating_offset_mm", rule = "fragments split: next_sieve_share";
+  REQUIRE(d.verdict.kind == "cause");
+  std::vector<std::string> causes = d.verdict.causes;
+  std::sort(causes.begin(), causes.end());
+  CHECK(causes == std::vector<std::string>{rule, offset});
+  CHECK(d.verdict.text.rfind("causes acting together: ", 0) == 0);
+  // Each alone predicted better, and each left the other alarmed.
+  REQUIRE(d.confirmations.size() == 2);
+  for (const ugm::CandidateConfirmation& c : d.confirmations) CHECK(c.predicts_better());
+  CHECK(d.confirmations[1].beside == d.confirmations[0].candidate.label());
+  CHECK_FALSE(d.confirmations[1].each_accounts);
+  // Together: both values held, better than each alone, and nothing left once both are taken.
+  REQUIRE(d.together.has_value());
+  const ugm::JointSummary& both = d.together->summary;
+  CHECK(both.better_than_each());
+  REQUIRE(both.members.size() == 2);
+  for (const ugm::JointSummary::Member& m : both.members) {
+    const double planted = m.parameter == "seating_offset_mm" ? 1.0 : 0.4;
+    CHECK(m.low <= planted);
+    CHECK(m.high >= planted);
+    CHECK(m.gain_low > 0.0);
+  }
+  CHECK(d.together->fit.best.instrument == "miscalibrated");
+  CHECK(d.together->fit.best.fragments == "split");
+  CHECK(d.still_alarmed.empty());
+  CHECK(d.to_json()["fitted_together"]["better_than_each_alone"] == true);
+}
+
 TEST_CASE("diagnose names a planted repeated fracture and nothing else, and its profile over the counts holds the planted count", "[diagnosis][simulation][screening]") {
   // Particles that may fracture up to 5 times (the base: once), planted in both mini experiments
   // loaded to 24 kN (their own 16 kN fracture too few particles twice: at 8 x 8 the screening named

@@ -178,6 +178,57 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   CHECK(one.alternatives.empty());
 }
 
+TEST_CASE("diagnosis verdict: two candidates that each leave the other alarmed are both causes when fitted together they predict better than each alone", "[diagnosis][verdict]") {
+  ugm::AlarmFamily family;
+  family.members.push_back({"a: the sieves", 1e-9, 1e-8});
+  family.members.push_back({"candidate fragments split: next_sieve_share", 1e-9, 1e-8});
+  family.members.push_back({"candidate instrument miscalibrated: seating_offset_mm", 1e-4, 2e-4});
+  family.first_candidate = 1;
+  const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.3)};
+  ugm::CauseSummary first{"fragments split: next_sieve_share", "next_sieve_share", 0.27, 0.07, 0.46, 238.0, 110.0, 113.0, 230.0, 20.0, 19.0, true, true};
+  ugm::CauseSummary second{"instrument miscalibrated: seating_offset_mm", "seating_offset_mm", 0.8, 0.2, 1.4, 240.0, 198.0, 30.0, 60.0, 20.0, 12.0, true, true};
+  second.beside = first.label;  // each left the other alarmed
+  ugm::JointSummary together;
+  together.members = {{first.label, first.parameter, 0.267, 0.072, 0.462, 237.6, 164.0, 113.2, 230.4},
+                      {second.label, second.parameter, 0.721, 0.11, 1.331, 197.6, 124.0, 74.6, 167.7}};
+  together.chi2_before = 398.3, together.chi2_after = 73.6, together.gain_low = 215.9, together.gain_high = 433.4;
+  REQUIRE(together.better_than_each());
+  const ugm::DiagnosisVerdict both = ugm::diagnosis_verdict(family, signatures, {first, second}, {second.label}, together);
+  CHECK(both.kind == "cause");
+  CHECK(both.causes == std::vector<std::string>{first.label, second.label});
+  CHECK(both.alternatives.empty());
+  CHECK(both.text.rfind("causes acting together: fragments split: next_sieve_share = 0.267 [0.072, 0.462] and instrument miscalibrated: "
+                        "seating_offset_mm = 0.721 [0.11, 1.331], fitted together; held-out misfit (chi2) from 398.3 to 73.6", 0) == 0);
+  CHECK(both.text.find("better than either alone (fragments split: next_sieve_share alone 237.6 (gain 95 % [113.2, 230.4])") != std::string::npos);
+
+  // Together no better than one of them alone (its gain's interval holds zero): still ambiguous, and said so.
+  ugm::JointSummary no_better = together;
+  no_better.members[0].gain_over_alone = 2.8, no_better.members[0].gain_low = -6.3, no_better.members[0].gain_high = 2.4;
+  CHECK_FALSE(no_better.better_than_each());
+  const ugm::DiagnosisVerdict either = ugm::diagnosis_verdict(family, signatures, {first, second}, {second.label}, no_better);
+  CHECK(either.kind == "ambiguous");
+  CHECK(either.causes.empty());
+  CHECK(either.alternatives == std::vector<std::string>{first.label, second.label});
+  CHECK(either.text.find("fitted together they predict no better than each alone (held-out chi2 73.6; fragments split: next_sieve_share alone 237.6 "
+                         "(gain 95 % [-6.3, 2.4])") != std::string::npos);
+  // Better than each alone but not than the base fit beyond the noise: not both causes.
+  ugm::JointSummary within_noise = together;
+  within_noise.gain_low = -1.0;
+  CHECK_FALSE(within_noise.better_than_each());
+  // Not fitted together, or stopped on a failed run: ambiguous, with the reason.
+  ugm::JointSummary one_role = together;
+  one_role.not_fitted = "both are variants of the weakening model, which takes one at a time";
+  CHECK_FALSE(one_role.better_than_each());
+  const ugm::DiagnosisVerdict unfitted = ugm::diagnosis_verdict(family, signatures, {first, second}, {second.label}, one_role);
+  CHECK(unfitted.kind == "ambiguous");
+  CHECK(unfitted.text.find("; not fitted together: both are variants of the weakening model, which takes one at a time") != std::string::npos);
+  ugm::JointSummary failed = together;
+  failed.failure = "a run was not quasi-static";
+  CHECK_FALSE(failed.better_than_each());
+  CHECK(ugm::diagnosis_verdict(family, signatures, {first, second}, {second.label}, failed).text.find("fitted together, not judged: a run was not quasi-static") !=
+        std::string::npos);
+}
+
 TEST_CASE("diagnosis verdict: a cause only when it predicts the held-out data better than the seed noise", "[diagnosis][verdict]") {
   CHECK(ugm::predicts_better(12.0, 3.0));
   CHECK_FALSE(ugm::predicts_better(12.0, -1.0));  // better on average, within the noise
