@@ -37,6 +37,15 @@ ugm::MisfitSignature quiet_signature(const std::string& id, double p_curve) {
   return s;
 }
 
+// A family of one signature group and the candidates' scores (each: its name, p and Holm p).
+ugm::AlarmFamily family_of(const ugm::AlarmFamily::Member& group, const std::vector<ugm::AlarmFamily::Member>& candidates) {
+  ugm::AlarmFamily family;
+  family.members.push_back(group);
+  family.members.insert(family.members.end(), candidates.begin(), candidates.end());
+  family.first_candidate = 1;
+  return family;
+}
+
 // m residuals: two base directions (a level and a slope) and unit noise from `seed`.
 struct MadeUpResiduals {
   Eigen::MatrixXd J;
@@ -139,11 +148,8 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
   CHECK(ugm::rival_standing(false, false) == ugm::RivalStanding::each_accounts);
 
   // The verdict names the one that accounts for the other, and says why the other is not the cause.
-  ugm::AlarmFamily family;
-  family.members.push_back({"a: the curve", 0.3, 0.6});
-  family.members.push_back({"candidate contact base: mu_wall", 1e-8, 3e-8});
-  family.members.push_back({"candidate weakening size-dependent: beta", 1e-3, 2e-3});
-  family.first_candidate = 1;
+  const ugm::AlarmFamily family = family_of({"a: the curve", 0.3, 0.6}, {{"candidate contact base: mu_wall", 1e-8, 3e-8},
+                                                                        {"candidate weakening size-dependent: beta", 1e-3, 2e-3}});
   const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.3)};
   ugm::CauseSummary taken_first{"contact base: mu_wall", "mu_wall", 0.48, 0.48, 0.61, 53.7, 9.5, 20.7, 67.7, 30.0, 8.0, true, true};
   ugm::CauseSummary challenger{"weakening size-dependent: beta", "beta", 1.8, 1.0, 2.6, 53.7, 8.0, 22.0, 70.0, 30.0, 7.0, true, true};
@@ -179,11 +185,8 @@ TEST_CASE("diagnosis verdict: of two confounded candidates, the one whose extens
 }
 
 TEST_CASE("diagnosis verdict: two candidates that each leave the other alarmed are both causes when fitted together they predict better than each alone", "[diagnosis][verdict]") {
-  ugm::AlarmFamily family;
-  family.members.push_back({"a: the sieves", 1e-9, 1e-8});
-  family.members.push_back({"candidate fragments split: next_sieve_share", 1e-9, 1e-8});
-  family.members.push_back({"candidate instrument miscalibrated: seating_offset_mm", 1e-4, 2e-4});
-  family.first_candidate = 1;
+  const ugm::AlarmFamily family = family_of({"a: the sieves", 1e-9, 1e-8}, {{"candidate fragments split: next_sieve_share", 1e-9, 1e-8},
+                                                                         {"candidate instrument miscalibrated: seating_offset_mm", 1e-4, 2e-4}});
   const std::vector<ugm::MisfitSignature> signatures{quiet_signature("a", 0.3)};
   ugm::CauseSummary first{"fragments split: next_sieve_share", "next_sieve_share", 0.27, 0.07, 0.46, 238.0, 110.0, 113.0, 230.0, 20.0, 19.0, true, true};
   ugm::CauseSummary second{"instrument miscalibrated: seating_offset_mm", "seating_offset_mm", 0.8, 0.2, 1.4, 240.0, 198.0, 30.0, 60.0, 20.0, 12.0, true, true};
