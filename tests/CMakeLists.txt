@@ -21,8 +21,14 @@ set(test_environment "OMP_NUM_THREADS=1")
 # COST: the test command runs two tests at once (ctest -j2), and CTest starts the costliest first.
 # A clean clone has no timings of its own, so the long simulations (the planted-effect diagnoses,
 # 1-5 minutes each, then the [slow] fits) say so here; otherwise the last of them to start ran alone
-# at the end while the other core idled. The three specs split the cases without overlap.
-catch_discover_tests(ugm_unit_tests TEST_SPEC "[diagnosis][simulation]" EXTRA_ARGS --warn NoTests
+# at the end while the other core idled. The specs split the cases without overlap.
+# The two 8 x 8 joint designs are the longest (the wall friction 5-8 minutes, the two sizes 4-6): with
+# one COST for every diagnosis the wall friction started eighth and ran alone for the last minute.
+catch_discover_tests(ugm_unit_tests TEST_SPEC "[diagnosis][simulation][wall]" EXTRA_ARGS --warn NoTests
+                     PROPERTIES ENVIRONMENT "${test_environment}" COST 4000)
+catch_discover_tests(ugm_unit_tests TEST_SPEC "[diagnosis][simulation][size]~[wall]" EXTRA_ARGS --warn NoTests
+                     PROPERTIES ENVIRONMENT "${test_environment}" COST 3000)
+catch_discover_tests(ugm_unit_tests TEST_SPEC "[diagnosis][simulation]~[wall]~[size]" EXTRA_ARGS --warn NoTests
                      PROPERTIES ENVIRONMENT "${test_environment}" COST 1000)
 catch_discover_tests(ugm_unit_tests TEST_SPEC "[slow]" EXTRA_ARGS --warn NoTests PROPERTIES ENVIRONMENT "${test_environment}" COST 100)
 catch_discover_tests(ugm_unit_tests TEST_SPEC "~[slow]~[diagnosis],~[slow]~[simulation]" EXTRA_ARGS --warn NoTests
