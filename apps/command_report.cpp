@@ -157,8 +157,8 @@ void add_report_command(CLI::App& app, RunFarm* farm) {
   sims->add_option("--experiment", o->experiments, "experiments to run (repeatable)")->capture_default_str();
   sims->add_option("--experiments-root", o->experiments_root, "where experiment ids are looked up")->capture_default_str();
   sims->add_option("--out", o->out, "report folder")->capture_default_str();
-  sims->add_option("--packing-seed", o->run.packing_seed)->capture_default_str();
-  sims->add_option("--strength-seed", o->run.strength_seed)->capture_default_str();
+  sims->add_option("--packing-seed", o->run.packing_seed, "seed of sizes and positions")->capture_default_str();
+  sims->add_option("--strength-seed", o->run.strength_seed, "seed of the particle strengths")->capture_default_str();
   sims->add_option("--cache", o->run.cache_dir, "packing cache folder")->capture_default_str();
   sims->callback([o] { run(*o); });
   add_reproduction_report(*report, farm);

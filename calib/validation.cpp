@@ -152,7 +152,7 @@ ExperimentValidation validate_experiment(const RunPlace& database, const Experim
         shifted.set(name, shifted.value(name) - 2 * step);  // e.g. Cw + se beyond 1: step down instead
       }
       const double h = shifted.value(name) - parameters.value(name);
-      if (progress) progress(experiment.id + ": " + uncertainty.names[i] + " " + number_text(h) + " (propagating its uncertainty)");
+      if (progress) progress(experiment.id + ": " + name + " moved by " + number_text(h) + " (one standard error: propagating its uncertainty)");
       SeedRuns moved = simulate_seed_pairs(database, experiment, shifted, pairs, spec.run, spec.parallel_seeds, progress);
       out.simulated += moved.simulated, out.reused += moved.reused;
       run_ids.insert(run_ids.end(), moved.run_ids.begin(), moved.run_ids.end());
