@@ -10,7 +10,7 @@ set multiplot layout 2,2
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top
-set title 'single_20kN: rms error 20 %, 8 seeds' noenhanced
+set title 'single_20kN: rms error 8 %, 8 seeds' noenhanced
 plot 'paper-reproduction_curves.csv' using 2:(strcol(1) eq 'single_20kN' ? $4 : NaN):(strcol(1) eq 'single_20kN' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max', \
   '' using 2:(strcol(1) eq 'single_20kN' ? $3 : NaN) with lines lw 2 lc rgb 'black' title 'measured mean', \
   '' using 2:(strcol(1) eq 'single_20kN' ? $6 : NaN) with lines lw 2 dt 2 lc rgb '#c03030' title 'simulated mean'
@@ -18,11 +18,11 @@ set title 'single_35kN: rms error 11 %, 8 seeds' noenhanced
 plot 'paper-reproduction_curves.csv' using 2:(strcol(1) eq 'single_35kN' ? $4 : NaN):(strcol(1) eq 'single_35kN' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max', \
   '' using 2:(strcol(1) eq 'single_35kN' ? $3 : NaN) with lines lw 2 lc rgb 'black' title 'measured mean', \
   '' using 2:(strcol(1) eq 'single_35kN' ? $6 : NaN) with lines lw 2 dt 2 lc rgb '#c03030' title 'simulated mean'
-set title 'dense_35kN: rms error 31 %, 2 seeds' noenhanced
+set title 'dense_35kN: rms error 14 %, 2 seeds' noenhanced
 plot 'paper-reproduction_curves.csv' using 2:(strcol(1) eq 'dense_35kN' ? $4 : NaN):(strcol(1) eq 'dense_35kN' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max', \
   '' using 2:(strcol(1) eq 'dense_35kN' ? $3 : NaN) with lines lw 2 lc rgb 'black' title 'measured mean', \
   '' using 2:(strcol(1) eq 'dense_35kN' ? $6 : NaN) with lines lw 2 dt 2 lc rgb '#c03030' title 'simulated mean'
-set title 'dense_50kN: rms error 33 %, 2 seeds' noenhanced
+set title 'dense_50kN: rms error 9 %, 2 seeds' noenhanced
 plot 'paper-reproduction_curves.csv' using 2:(strcol(1) eq 'dense_50kN' ? $4 : NaN):(strcol(1) eq 'dense_50kN' ? $5 : NaN) with filledcurves fs transparent solid 0.25 lc rgb '#808080' title 'measured min-max', \
   '' using 2:(strcol(1) eq 'dense_50kN' ? $3 : NaN) with lines lw 2 lc rgb 'black' title 'measured mean', \
   '' using 2:(strcol(1) eq 'dense_50kN' ? $6 : NaN) with lines lw 2 dt 2 lc rgb '#c03030' title 'simulated mean'

@@ -4,7 +4,7 @@ set output 'validation_heldout_dense_35kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'dense_35kN, held out: curve error max 51.5 % (rms 30.9 %), 30 % inside the band; Bg simulated 2.07 % [1.66, 2.49], measured 1.12 %' noenhanced font 'Sans,9'
+set title 'dense_35kN, held out: curve error max 21.5 % (rms 14.3 %), 100 % inside the band; Bg simulated 1.10 % [0.92, 1.28], measured 1.74 %' noenhanced font 'Sans,9'
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top

@@ -4,7 +4,7 @@ set output 'validation_heldout_dense_50kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'dense_50kN, held out: curve error max 60.4 % (rms 32.7 %), 17 % inside the band; Bg simulated 4.19 % [3.81, 4.57], measured 2.30 %' noenhanced font 'Sans,9'
+set title 'dense_50kN, held out: curve error max 14.4 % (rms 8.7 %), 99 % inside the band; Bg simulated 3.04 % [2.60, 3.48], measured 2.82 %' noenhanced font 'Sans,9'
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top

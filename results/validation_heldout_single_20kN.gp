@@ -4,7 +4,7 @@ set output 'validation_heldout_single_20kN.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN, held out: curve error max 48.0 % (rms 22.1 %), 80 % inside the band; Bg simulated 1.22 % [1.02, 1.42], measured 1.01 %' noenhanced font 'Sans,9'
+set title 'single_20kN, held out: curve error max 15.2 % (rms 10.3 %), 100 % inside the band; Bg simulated 0.10 % [0.00, 0.20], measured 0.27 %' noenhanced font 'Sans,9'
 set xlabel 'compression u_z (mm)'
 set ylabel 'P_z (kN)'
 set key left top

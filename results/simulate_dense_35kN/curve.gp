@@ -4,7 +4,7 @@ set output 'curve.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'dense_35kN: P_z(u_z), Bg 1.90 %, 15307 particles' noenhanced
+set title 'dense_35kN: P_z(u_z), Bg 2.63 %, 15307 particles' noenhanced
 set xlabel 'compression u_z (mm)'
 set ylabel 'head force P_z (kN)'
 plot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'

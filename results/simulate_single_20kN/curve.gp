@@ -4,7 +4,7 @@ set output 'curve.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_20kN: P_z(u_z), Bg 1.42 %, 492 particles' noenhanced
+set title 'single_20kN: P_z(u_z), Bg 0.20 %, 492 particles' noenhanced
 set xlabel 'compression u_z (mm)'
 set ylabel 'head force P_z (kN)'
 plot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'

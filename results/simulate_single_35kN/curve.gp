@@ -4,7 +4,7 @@ set output 'curve.png'
 set datafile separator ','
 set key autotitle columnhead noenhanced
 set grid
-set title 'single_35kN: P_z(u_z), Bg 2.44 %, 492 particles' noenhanced
+set title 'single_35kN: P_z(u_z), Bg 1.02 %, 492 particles' noenhanced
 set xlabel 'compression u_z (mm)'
 set ylabel 'head force P_z (kN)'
 plot 'curve.csv' using 1:2 with lines lw 2 title 'DEM'
