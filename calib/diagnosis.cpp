@@ -158,6 +158,10 @@ int runs_at_once(const DiagnosisSpec& spec) {
   return std::max(1, spec.parallel_seeds > 0 ? spec.parallel_seeds : static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+// One experiment's share of a held-out gain's interval pooled over experiments: their jackknife
+// intervals are added in quadrature (one t, the same K).
+double half_width_squared_of(const HeldOutComparison& h) { return std::pow(0.5 * (h.gain_high - h.gain_low), 2); }
+
 }  // namespace
 
 DiagnosisPlan plan_diagnosis(const RunPlace& database, const FitRecord& fit, const std::vector<Experiment>& given,
@@ -381,6 +385,10 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
   };
   // Refits one candidate on the calibration set and judges it on the held-out experiments (its
   // summary and confirmation recorded); returns its extended fit when it predicts better.
+  auto account = [&](const FitResult& f) {  // a fit's runs linked to the diagnosis
+    out.runs_simulated += f.runs_simulated, out.runs_reused += f.runs_reused;
+    for (const auto& id : f.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+  };
   auto refit_and_judge = [&](const std::size_t index) -> std::optional<ModelParameters> {
     ++refits;
     const CandidateScore& score = out.screening.scores[index];
@@ -484,10 +492,6 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                                  : "the extended fit's linearised 95 % interval";
     }
     fs.start = start;
-    auto account = [&](const FitResult& f) {
-      out.runs_simulated += f.runs_simulated, out.runs_reused += f.runs_reused;
-      for (const auto& id : f.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
-    };
     double half_width_squared = 0.0;  // the experiments' jackknife intervals added in quadrature (one t, the same K)
     // A run that fails (not quasi-static: a fracture cascade the head speed control could not hold)
     // stops this candidate's judgement, not the diagnosis: hours of screening stand, the report says
@@ -521,7 +525,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                                                  objective_spec, base.runs[e].runs, after.runs, out.calibration));
         const HeldOutComparison& h = conf.held_out.back();
         conf.chi2_gain += h.chi2_gain;
-        half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+        half_width_squared += half_width_squared_of(h);
       }
       // Leave one out within the calibration set (a fit on several experiments, nothing held out):
       // each of its experiments is predicted by the base and the extended model both refitted on the
@@ -551,7 +555,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                                                    objective_spec, before.runs, after.runs, other_ids));
           const HeldOutComparison& h = conf.held_out.back();
           conf.chi2_gain += h.chi2_gain;
-          half_width_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+          half_width_squared += half_width_squared_of(h);
         }
       }
     } catch (const std::runtime_error& failed) {
@@ -646,8 +650,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
     joint.over_alone.resize(2);
     try {
       joint.fit = run_fit(database, calibration, fs);
-      out.runs_simulated += joint.fit.runs_simulated, out.runs_reused += joint.fit.runs_reused;
-      for (const auto& id : joint.fit.json["run_ids"]) out.run_ids.push_back(id.get<std::int64_t>());
+      account(joint.fit);
       for (JointSummary::Member& m : joint.summary.members) {
         const auto& row = joint.fit.json["parameters"][m.parameter];
         if (!row.is_object() || !row.value("fitted", false)) continue;  // a count: held at its own fit's value and interval
@@ -664,7 +667,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
                                                   after.runs, out.calibration));
         const HeldOutComparison& h = joint.held_out.back();
         joint.summary.chi2_before += h.before.chi2, joint.summary.chi2_after += h.after.chi2;
-        half_squared += std::pow(0.5 * (h.gain_high - h.gain_low), 2);
+        half_squared += half_width_squared_of(h);
         for (std::size_t k = 0; k < 2; ++k) {
           const ModelParameters& alone_best = confirmation_of(pair[k]).fit.best;
           SeedRuns alone = simulate_seed_pairs(database, experiments[e], alone_best, fit_seed_pairs(K), spec.run, spec.parallel_seeds);
@@ -674,7 +677,7 @@ Diagnosis diagnose(const RunPlace& database, const FitRecord& fit, const std::ve
           const HeldOutComparison& o = joint.over_alone[k].back();
           JointSummary::Member& m = joint.summary.members[k];
           m.chi2_alone += o.before.chi2, m.gain_over_alone += o.chi2_gain;
-          alone_half_squared[k] += std::pow(0.5 * (o.gain_high - o.gain_low), 2);
+          alone_half_squared[k] += half_width_squared_of(o);
         }
       }
       const double gain = joint.summary.chi2_before - joint.summary.chi2_after;
